@@ -352,6 +352,55 @@ void WallBoundary<T>::refill_cell(Block<T>& b, int x, int y, const Walls& walls,
   add_load(load, centre, x, y, -jx, -jy);
 }
 
+template <typename T>
+void WallBoundary<T>::save_state(io::StateWriter& out) const {
+  out.section("walls");
+  out.put(std::int32_t(nx_));
+  out.put(std::int32_t(ny_));
+  out.put(tags_);
+  out.put(links_);
+  out.put(link_part_);
+  out.put(is_fresh_);
+  out.put(phi_);
+  out.put(phi_stamp_);
+  out.put(band_stamp_);
+  out.put(stamp_);
+  out.put(band_mark_);
+  out.put(band_);
+  out.put(last_q_);
+  out.put(box_);
+}
+
+template <typename T>
+void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
+  in.section("walls");
+  if (in.get<std::int32_t>() != nx_ || in.get<std::int32_t>() != ny_)
+    throw io::StateError("state image: walls of another block size");
+  const std::size_t cells = static_cast<std::size_t>(nx_) * ny_;
+  in.get_exact(tags_, cells, "the cell tags");
+  in.get(links_);
+  in.get(link_part_);
+  in.get_exact(is_fresh_, cells, "the fresh-cell marks");
+  in.get_exact(phi_, cells, "the level values");
+  in.get_exact(phi_stamp_, cells, "the level stamps");
+  in.get_exact(band_stamp_, cells, "the band stamps");
+  in.get(stamp_);
+  in.get(band_mark_);
+  in.get(band_);
+  in.get_exact(last_q_, 8 * cells, "the last cuts");
+  in.get(box_);
+  if (link_part_.size() != links_.size())
+    throw io::StateError("state image: inconsistent wall data");
+  for (const links::Link& L : links_)
+    if (L.x < 0 || L.x >= nx_ || L.y < 0 || L.y >= ny_ || L.i < 1 || L.i >= d2q9::Q)
+      throw io::StateError("state image: a wall link outside the block");
+  for (const std::int32_t c : band_)
+    if (c < 0 || static_cast<std::size_t>(c) >= phi_.size()) throw io::StateError("state image: a wall cell outside the block");
+  walls_ = placed;
+  returning_.resize(links_.size());
+  exchange_ = StepExchange{};
+}
+
 template class WallBoundary<float>;
 template class WallBoundary<double>;
 

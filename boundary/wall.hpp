@@ -47,6 +47,7 @@
 #include "boundary/geometry.hpp"
 #include "boundary/links.hpp"
 #include "lbm/block.hpp"
+#include "lbm/io/state.hpp"
 
 namespace lbstall::boundary {
 
@@ -132,6 +133,12 @@ class WallBoundary {
   // 1 for fluid, 0 for solid, row-major: the `mask` of field snapshots.
   std::vector<double> fluid_mask() const;
   Refill refill() const { return refill_; }
+
+  // Checkpoints between two steps: tags, links, the cached level values and the last cuts
+  // (which warm-start the next ones, so they decide the next q to the last bit). The Walls
+  // themselves are functions: the loader passes those of the saved instant.
+  void save_state(io::StateWriter& out) const;
+  void load_state(io::StateReader& in, const Walls& placed);
 
  private:
   // Tags and links for `walls`; with a block (not on the first placement) also retires and

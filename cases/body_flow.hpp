@@ -22,6 +22,7 @@
 #include "boundary/surface.hpp"
 #include "boundary/wall.hpp"
 #include "cases/cli.hpp"
+#include "lbm/fields.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/io/hdf5_file.hpp"
 #include "lbm/io/snapshot.hpp"
@@ -132,6 +133,57 @@ class BodyFlow {
     p.pivot = {p.pivot[0] - origin_x_, p.pivot[1] - origin_y_};
     b.set_pose(p);
     return b;
+  }
+
+  // Checkpoints between two advance() calls: the grid, the walls, the body's pose, the
+  // step counters and the force sums not yet taken, so that a loaded flow continues
+  // bitwise as the saved one would (tests/check_restart.sh).
+  void save_state(io::StateWriter& out) const {
+    out.section("body flow");
+    grid_.save_state(out);
+    out.put(body_.pose());  // before the walls: loading them needs their functions
+    wall_.save_state(out);
+    out.put(std::int64_t(fine_steps_));
+    out.put(std::int64_t(steps_in_sum_));
+    out.put(std::int32_t(fresh_));
+    out.put(std::int32_t(retired_));
+    out.put(sum_);
+    out.put(spreader_.held);
+    out.put(setup_.far.velocity_scale);
+  }
+  void load_state(io::StateReader& in) {
+    in.section("body flow");
+    grid_.load_state(in);
+    body_.set_pose(in.get<geometry::Pose>());
+    wall_.load_state(in, walls_of(body_));
+    fine_steps_ = static_cast<long>(in.get<std::int64_t>());
+    steps_in_sum_ = static_cast<long>(in.get<std::int64_t>());
+    fresh_ = in.get<std::int32_t>();
+    retired_ = in.get<std::int32_t>();
+    in.get(sum_);
+    in.get(spreader_.held);
+    in.get(setup_.far.velocity_scale);
+  }
+
+  // Divergence check (DESIGN.md §5) over every level's own cells (not covered by a finer
+  // level, not solid): the first unstable cell of the finest level that has one, with its
+  // position in finest lab cells.
+  struct Divergence {
+    Instability cell;
+    int level = 0;
+    double x = 0, y = 0;
+  };
+  Divergence check_stability(const StabilityLimits& limits = {}) const {
+    for (int l = 0; l < grid_.levels(); ++l) {
+      const Instability bad = find_instability_where(grid_.block(l), limits, [&](int x, int y) {
+        return grid_.covered(l, x, y) || (l == 0 && !wall_.fluid(x, y));
+      });
+      if (bad.found) {
+        const double h = 1 << l;
+        return {bad, l, h * (grid_.rect(l).x0 + bad.x + 0.5), h * (grid_.rect(l).y0 + bad.y + 0.5)};
+      }
+    }
+    return {};
   }
 
   // Wall pressure, shear and vorticity at the surface's points now (boundary/surface.hpp).
@@ -311,6 +363,17 @@ class SnapshotWriter {
       : file_(file), h5_(h5_path), xmf_(std::filesystem::path(h5_path).replace_extension(".xmf").string()),
         length_(length), scales_{length, u_ref, -pivot[0] / length, -pivot[1] / length} {
     file_.create_group("/surface");
+  }
+  // Checkpoints: how many snapshots the file holds and the sidecar's list of them.
+  int count() const { return count_; }
+  void save_state(io::StateWriter& out) const {
+    out.put(std::int32_t(count_));
+    io::save_xdmf_grids(out, grids_);
+  }
+  void load_state(io::StateReader& in) {
+    count_ = in.get<std::int32_t>();
+    grids_ = io::load_xdmf_grids(in);
+    io::write_xdmf(xmf_, h5_, grids_);
   }
   void write(const BodyFlow<T>& flow, const boundary::Surface& surface, const boundary::SurfaceValues& sv, double t) {
     const geometry::RigidBody now = flow.body_now_in_block();

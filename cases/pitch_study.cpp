@@ -12,6 +12,7 @@
 #endif
 
 #include "cases/body_flow.hpp"
+#include "cases/checkpoint.hpp"
 #include "cases/cli.hpp"
 #include "cases/run_support.hpp"
 #include "lbm/io/snapshot.hpp"
@@ -36,6 +37,7 @@ struct Options {
   std::string out;
   int threads = 0;
   bool quiet = false;
+  run::CheckpointOptions checkpoint;
 };
 
 // Resolution presets: finest cells per chord and levels (the coarsest then has 8 cells per
@@ -85,18 +87,62 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     return p;
   };
   auto flow = bodyflow::make_flow<T>(cli, setup, "--domain", "--cells-per-chord");
-  auto file = run::open_output(cli, o.out);
+  const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
+  const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
+  const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
+  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
+  const std::string config = run::configuration(cli);
+  run::Checkpointer checkpoints(o.checkpoint, program, config, coarse_steps(o.checkpoint.every),
+                                coarse_steps(o.checkpoint.stop_at));
+  // The time loop's own state, with the flow, the controller and the snapshot list what
+  // a checkpoint holds.
+  long k0 = 0, start = 0;
+  double lesp_f = 0, bef_f = 0, t_last = 0;
+  std::uint64_t samples = 0;
+  std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
+  std::vector<unsigned char> image;
+  io::StateReader in(nullptr, 0);
+  if (o.checkpoint.restarting()) {
+    image = checkpoints.read_restart(cli);
+    in = io::StateReader(image);
+    try {
+      in.section("pitch study");
+      flow->load_state(in);
+      controller.load_state(in);
+      k0 = static_cast<long>(in.get<std::int64_t>());
+      start = static_cast<long>(in.get<std::int64_t>());
+      in.get(lesp_f);
+      in.get(bef_f);
+      in.get(t_last);
+      in.get(samples);
+      in.get_exact(alpha_taken, alpha_taken.size(), "the --snapshot-alphas marks");
+      in.get_exact(time_taken, time_taken.size(), "the --snapshot-times marks");
+    } catch (const io::StateError& e) {
+      cli.fail("--restart", std::string(e.what()) + " (a checkpoint of another grid: Case A/B size the finest level for the angles up to --t-end, so restart with the original --t-end)");
+    }
+    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
+  }
+  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
   run::write_parameters(*file, cli, program);
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
   file->set_attribute("/", "cells_per_chord_used", static_cast<std::int64_t>(spec.cells_per_chord));
   file->set_attribute("/", "levels_used", static_cast<std::int64_t>(spec.levels));
   file->set_attribute("/", "domain_used", spec.domain);
-  file->set_attribute("/", "sample_interval_used", std::max<long>(1, std::lround(o.sample_every * steps_per_t / per)) * per / steps_per_t);
+  file->set_attribute("/", "sample_interval_used", sample * per / steps_per_t);
   file->create_group("/events");
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
   bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, rest.pivot);
+  if (o.checkpoint.restarting()) {
+    try {
+      snapshots.load_state(in);
+      in.finish();
+    } catch (const io::StateError& e) {
+      cli.fail("--restart", e.what());
+    }
+    run::resume_run_file(cli, *file, config, samples, snapshots.count());
+  }
   const double deg = 180 / 3.14159265358979323846;
   auto write_events = [&] {
     const control::ControlEvent e = controller.first_event();
@@ -105,20 +151,36 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     file->set_attribute("/events", "t_end_control", e.t_end_control);
     file->set_attribute("/events", "count", static_cast<std::int64_t>(controller.events().size()));
   };
+  auto save = [&](io::StateWriter& w, long k) {
+    w.section("pitch study");
+    flow->save_state(w);
+    controller.save_state(w);
+    w.put(std::int64_t(k));
+    w.put(std::int64_t(start));
+    w.put(lesp_f);
+    w.put(bef_f);
+    w.put(t_last);
+    w.put(samples);
+    w.put(alpha_taken);
+    w.put(time_taken);
+    snapshots.save_state(w);
+  };
 
-  if (!o.quiet && settle > 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, settle_steps / steps_per_t);
-  for (long k = 0; k < settle; ++k) flow->advance();
-  flow->take_interval();
-  const long start = flow->fine_steps();
-  const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
-  const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
-  const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
+  run::catch_stop_signals();
+  if (!o.checkpoint.restarting()) {
+    if (!o.quiet && settle > 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, settle_steps / steps_per_t);
+    for (long k = 0; k < settle && !run::stop_signal(); ++k) flow->advance();
+    if (run::stop_signal()) {
+      std::fprintf(stderr, "%s: interrupted while settling, before anything was written to keep\n", program);
+      return 128 + run::stop_signal();
+    }
+    flow->take_interval();
+    start = flow->fine_steps();
+  }
   const double t_warm = controller.params().tracking.t_warm;
   write_events();
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet);
-  double lesp_f = 0, bef_f = 0, t_last = 0;
-  std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
-  for (long k = 1; k <= total; ++k) {
+  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+  for (long k = k0 + 1; k <= total; ++k) {
     flow->advance();
     const double t = (flow->fine_steps() - start) / steps_per_t;
     // The sensors and the controller, every coarsest step (what a controller sampling at
@@ -160,9 +222,26 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
       file->append("/timeseries/sigma_lesp", t < t_warm ? NAN : controller.sigma_lesp());
       file->append("/timeseries/sigma_bef", t < t_warm ? NAN : controller.sigma_bef());
       file->append("/timeseries/control_state", static_cast<double>(controller.state()));
-      if (!std::isfinite(cd + cl + cm + lesp + bef)) {
-        std::fprintf(stderr, "%s: diverged (NaN) at t = %.4g, alpha = %.3f deg; file kept up to here, with a last snapshot\n",
-                     program, t, cmd.alpha * deg);
+      ++samples;
+      // The divergence check (every level's cells, once per output sample: a few % of a
+      // run) and the loads' own NaN.
+      const auto bad = flow->check_stability();
+      if (bad.cell.found || !std::isfinite(cd + cl + cm + lesp + bef)) {
+        const geometry::Vec2 c = flow->body().pose().pivot;
+        if (bad.cell.found)
+          std::fprintf(stderr,
+                       "%s: diverged at t = %.6g, alpha = %.3f deg: %s on level %d at x/c = %+.4f, y/c = %+.4f from "
+                       "the pivot (rho %.4g, |u|/U %.4g); file kept up to here, with a last snapshot\n",
+                       program, t, cmd.alpha * deg, bad.cell.what, bad.level, (bad.x - c[0]) / N, (bad.y - c[1]) / N,
+                       bad.cell.rho, bad.cell.speed / U);
+        else
+          std::fprintf(stderr, "%s: diverged (NaN in the loads or sensors) at t = %.6g, alpha = %.3f deg; file kept up to here, with a last snapshot\n",
+                       program, t, cmd.alpha * deg);
+        file->set_attribute("/divergence", "t", t);
+        file->set_attribute("/divergence", "level", static_cast<std::int64_t>(bad.level));
+        file->set_attribute("/divergence", "x", (bad.x - c[0]) / N);
+        file->set_attribute("/divergence", "y", (bad.y - c[1]) / N);
+        file->set_attribute("/divergence", "what", std::string(bad.cell.found ? bad.cell.what : "not a number in the loads"));
         snapshots.write(*flow, surface, sv, t);
         return 3;
       }
@@ -186,9 +265,15 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
         take = true;
       }
     if (take) snapshots.write(*flow, surface, sv, t);
+    if (checkpoints.due(k) && k < total) {
+      file->flush();
+      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
+      if (checkpoints.stop(k)) return checkpoints.stopped(t);
+    }
   }
   progress.finish(o.t_end);
   file->flush();
+  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 
@@ -241,6 +326,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
   cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", o.quiet, "no progress line");
+  o.checkpoint.add_flags(cli, "c/U");
   cli.parse(argc, argv);
 
   const Preset* preset = nullptr;
@@ -265,6 +351,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
+  o.checkpoint.check(cli, o.t_end, o.out);
   std::vector<double> snap_alphas, snap_times;
   if (!parse_list(o.snapshot_alphas, snap_alphas)) cli.fail("--snapshot-alphas", "must be numbers separated by commas");
   if (!parse_list(o.snapshot_times, snap_times)) cli.fail("--snapshot-times", "must be numbers separated by commas");

@@ -1,5 +1,7 @@
 #include "cases/run_support.hpp"
 
+#include "cases/checkpoint.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -11,13 +13,13 @@ namespace lbstall::run {
 
 const char* code_version() { return LBSTALL_VERSION_STRING; }
 
-std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path) {
+std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing) {
   if (path.empty()) cli.fail("--out", "must not be empty");
   // The XDMF sidecar takes the run file's name with .xmf: a run file named so would be
   // overwritten by its own sidecar.
   if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--out", "must not end in .xmf (the sidecar's name)");
   try {
-    return std::make_unique<io::H5File>(path);
+    return std::make_unique<io::H5File>(path, continuing ? io::H5File::Mode::append : io::H5File::Mode::create);
   } catch (const std::exception& e) {
     cli.fail("--out", e.what());
   }
@@ -26,6 +28,7 @@ std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::strin
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name) {
   file.set_attribute("/", "case", case_name);
   file.set_attribute("/", "code_version", std::string(code_version()));
+  file.set_attribute("/", "configuration", configuration(cli));
   for (const auto& [name, text] : cli.values()) {
     double v;
     if (cli::parse_double(text, v))
@@ -35,9 +38,9 @@ void write_parameters(io::H5File& file, const cli::Parser& cli, const std::strin
   }
 }
 
-Progress::Progress(long total_steps, double cells_per_step, bool quiet, double interval_s)
+Progress::Progress(long total_steps, double cells_per_step, bool quiet, double interval_s, long first_step)
     : total_(total_steps), cells_(cells_per_step), quiet_(quiet), interval_(interval_s),
-      start_(Clock::now()), last_(start_) {}
+      start_(Clock::now()), last_(start_), first_(first_step), last_step_(first_step) {}
 
 void Progress::update(long step, double t, double t_end, const std::string& note) {
   if (quiet_) return;
@@ -46,7 +49,7 @@ void Progress::update(long step, double t, double t_end, const std::string& note
   if (since < interval_) return;
   const double mlups = (step - last_step_) * cells_ / since / 1e6;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double left = step > 0 ? elapsed * double(total_ - step) / step : 0;
+  const double left = step > first_ ? elapsed * double(total_ - step) / double(step - first_) : 0;
   std::fprintf(stderr, "t = %.4g / %.4g%s%s | %.0f MLUPS | %.0f s left\n", t, t_end,
                note.empty() ? "" : " | ", note.c_str(), mlups, left);
   last_ = now;
@@ -57,7 +60,7 @@ void Progress::finish(double t) {
   if (quiet_) return;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   std::fprintf(stderr, "done: t = %.4g after %.1f s (%.0f MLUPS average)\n", t, elapsed,
-               total_ * cells_ / std::max(elapsed, 1e-9) / 1e6);
+               double(total_ - first_) * cells_ / std::max(elapsed, 1e-9) / 1e6);
 }
 
 }  // namespace lbstall::run

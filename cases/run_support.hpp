@@ -15,17 +15,20 @@ namespace lbstall::run {
 // The code version compiled in (project version + git describe).
 const char* code_version();
 
-// Creates the run file or exits 2 with "--out: cannot create ..." naming the path.
-std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path);
+// Creates the run file (or, continuing a restarted run, reopens it) or exits 2 with
+// "--out: cannot create ..." naming the path.
+std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing = false);
 
-// Root attributes: case name, code version, every flag (numbers as float64, the rest as text).
+// Root attributes: case name, code version, every flag (numbers as float64, the rest as
+// text), and the configuration a restart must match (cases/checkpoint.hpp).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
 
 // A progress line at most every `interval` seconds: simulated time, a case-specific note,
 // the step rate in MLUPS and the estimated time left. Silent when quiet.
 class Progress {
  public:
-  Progress(long total_steps, double cells_per_step, bool quiet, double interval_s = 2.0);
+  // first_step: where a restarted run starts counting.
+  Progress(long total_steps, double cells_per_step, bool quiet, double interval_s = 2.0, long first_step = 0);
   void update(long step, double t, double t_end, const std::string& note = "");
   void finish(double t);
 
@@ -36,7 +39,7 @@ class Progress {
   bool quiet_;
   double interval_;
   Clock::time_point start_, last_;
-  long last_step_ = 0;
+  long first_, last_step_;
 };
 
 }  // namespace lbstall::run

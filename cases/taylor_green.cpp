@@ -15,6 +15,7 @@
 #include <new>
 #include <string>
 
+#include "cases/checkpoint.hpp"
 #include "cases/run_support.hpp"
 #include "cases/taylor_green.hpp"
 #include "lbm/io/snapshot.hpp"
@@ -30,6 +31,7 @@ struct Options {
   std::string collision = "bgk", real = LBSTALL_DEFAULT_REAL, out = "taylor_green.h5";
   int threads = 0;
   bool quiet = false;
+  run::CheckpointOptions checkpoint;
 };
 
 template <typename T>
@@ -52,7 +54,52 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     cli.fail("--n", "a " + std::to_string(o.n) + "^2 lattice does not fit in memory");
   }
   Block<T>& b = *block;
-  auto file = run::open_output(cli, o.out);
+  const Relaxation relax{kind, 1 / tau};
+  const io::Scales scales{double(o.n), s.u0, 0, 0};
+  std::vector<io::XdmfGrid> grids;
+  int snapshots = 0;
+  long next_snap = 1, first = 1;
+  std::uint64_t samples = 0;
+  taylor_green::Errors last{};
+  const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
+  const std::string config = run::configuration(cli);
+  const long per_checkpoint = o.checkpoint.every > 0 ? std::max(1L, std::lround(std::min(o.checkpoint.every * steps_per_t, 1e15))) : 0;
+  const long stop_step = o.checkpoint.stop_at > 0 ? std::max(1L, std::lround(o.checkpoint.stop_at * steps_per_t)) : 0;
+  run::Checkpointer checkpoints(o.checkpoint, "taylor_green", config, per_checkpoint, stop_step);
+  // What a checkpoint holds: the lattice, the loop's position, what the run file holds.
+  auto save = [&](io::StateWriter& w, long step) {
+    w.section("taylor_green");
+    b.save_state(w);
+    w.put(std::int64_t(step));
+    w.put(std::int64_t(next_snap));
+    w.put(std::int32_t(snapshots));
+    w.put(samples);
+    w.put(last);
+    io::save_xdmf_grids(w, grids);
+  };
+  std::unique_ptr<io::H5File> file;
+  if (o.checkpoint.restarting()) {
+    const std::vector<unsigned char> image = checkpoints.read_restart(cli);
+    try {
+      io::StateReader in(image);
+      in.section("taylor_green");
+      b.load_state(in);
+      first = static_cast<long>(in.get<std::int64_t>()) + 1;
+      next_snap = static_cast<long>(in.get<std::int64_t>());
+      snapshots = in.get<std::int32_t>();
+      in.get(samples);
+      in.get(last);
+      grids = io::load_xdmf_grids(in);
+      in.finish();
+    } catch (const io::StateError& e) {
+      cli.fail("--restart", e.what());
+    }
+    if (first > total + 1) cli.fail("--t-end", "the checkpoint is past it");
+    file = run::open_output(cli, o.out, true);
+    run::resume_run_file(cli, *file, config, samples, snapshots);
+  } else {
+    file = run::open_output(cli, o.out);
+  }
   run::write_parameters(*file, cli, "taylor_green");
   file->set_attribute("/", "tau_lattice", tau);
   file->set_attribute("/", "nu_lattice", s.nu());
@@ -60,12 +107,6 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
   file->set_attribute("/", "re_effective", s.u0 * o.n / s.nu());
   file->set_attribute("/", "steps", static_cast<std::int64_t>(total));
 
-  taylor_green::initialise(b, s);
-  const Relaxation relax{kind, 1 / tau};
-  const io::Scales scales{double(o.n), s.u0, 0, 0};
-  std::vector<io::XdmfGrid> grids;
-  int snapshots = 0;
-  const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
   auto write_sample = [&](long step) {
     const double t = step / steps_per_t;
     const Fields f = fields(b);
@@ -75,6 +116,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     file->append("/timeseries/kinetic_energy", e.kinetic_energy / e_ref);
     file->append("/timeseries/kinetic_energy_analytic", e.energy_analytic / e_ref);
     file->append("/timeseries/l2_error", e.l2_velocity);
+    ++samples;
     return e;
   };
   auto write_snap = [&](long step) {
@@ -83,21 +125,32 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     file->flush();
   };
 
-  write_sample(0);
-  write_snap(0);
-  long next_snap = 1;
-  run::Progress progress(total, double(o.n) * o.n, o.quiet);
-  taylor_green::Errors last{};
-  for (long step = 1; step <= total; ++step) {
+  if (first == 1) {
+    taylor_green::initialise(b, s);
+    write_sample(0);
+    write_snap(0);
+  } else {
+    io::write_xdmf(xmf, o.out, grids);
+  }
+  run::catch_stop_signals();
+  run::Progress progress(total, double(o.n) * o.n, o.quiet, 2.0, first - 1);
+  // The divergence check reads every cell once; every 64 steps it costs ~1.5% of a run.
+  constexpr long kCheckEvery = 64;
+  for (long step = first; step <= total; ++step) {
     lbstall::step(b, relax);
-    if (step % sample == 0 || step == total) {
-      last = write_sample(step);
-      if (!std::isfinite(last.kinetic_energy)) {
-        std::fprintf(stderr, "taylor_green: diverged (NaN) at t = %.4g; file kept up to here\n",
-                     step / steps_per_t);
+    if (step % kCheckEvery == 0 || step == total) {
+      const Instability bad = find_instability_where(b, StabilityLimits{}, [](int, int) { return false; });
+      if (bad.found) {
+        std::fprintf(stderr, "taylor_green: diverged at t = %.6g (step %ld): %s at cell (%d, %d), rho %.4g, |u| %.4g; file kept, with a last snapshot\n",
+                     step / steps_per_t, step, bad.what, bad.x, bad.y, bad.rho, bad.speed);
+        file->set_attribute("/", "diverged_at", step / steps_per_t);
         write_snap(step);
         return 3;
       }
+    }
+    if (step % sample == 0 || step == total) {
+      last = write_sample(step);
+      file->flush();
     }
     if (step == snap_step(next_snap)) {
       write_snap(step);
@@ -106,6 +159,10 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     char note[64];
     std::snprintf(note, sizeof note, "L2 error %.3e", last.l2_velocity);
     progress.update(step, step / steps_per_t, o.t_end, note);
+    if (checkpoints.due(step) || (per_checkpoint > 0 && step == total)) {
+      checkpoints.write(step / steps_per_t, [&](io::StateWriter& w) { save(w, step); });
+      if (checkpoints.stop(step) && step < total) return checkpoints.stopped(step / steps_per_t);
+    }
   }
   progress.finish(o.t_end);
   if (!o.quiet)
@@ -134,6 +191,7 @@ int main(int argc, char** argv) {
   cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
   cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", o.quiet, "no progress line");
+  o.checkpoint.add_flags(cli, "L/U");
   cli.parse(argc, argv);
 
   if (o.n < 8) cli.fail("--n", "must be at least 8, got " + std::to_string(o.n));
@@ -162,6 +220,7 @@ int main(int argc, char** argv) {
   if (!(o.sample_every > 0)) cli.fail("--sample-every", "must be > 0");
   if (!(o.snapshot_every >= 0)) cli.fail("--snapshot-every", "must be >= 0");
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
+  o.checkpoint.check(cli, o.t_end, o.out);
 #ifdef _OPENMP
   if (o.threads > 0) omp_set_num_threads(o.threads);
 #else

@@ -138,4 +138,24 @@ PitchState Controller::step(double t, double lesp, double bef) {
   return cmd;
 }
 
+void Controller::save_state(io::StateWriter& out) const {
+  out.section("controller");
+  out.put(lesp_.state());
+  out.put(bef_.state());
+  out.put(state_);
+  out.put(events_);
+  out.put(last_t_);
+}
+
+void Controller::load_state(io::StateReader& in) {
+  in.section("controller");
+  lesp_.restore(in.get<StallTracker::State>());
+  bef_.restore(in.get<StallTracker::State>());
+  in.get(state_);
+  if (static_cast<int>(state_) < 0 || static_cast<int>(state_) > static_cast<int>(ControlState::resuming))
+    throw io::StateError("state image: not a control state");
+  in.get(events_);
+  in.get(last_t_);
+}
+
 }  // namespace lbstall::control

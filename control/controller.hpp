@@ -32,6 +32,7 @@
 #include "control/jet.hpp"
 #include "control/kinematics.hpp"
 #include "control/tracker.hpp"
+#include "lbm/io/state.hpp"
 
 namespace lbstall::control {
 
@@ -100,6 +101,11 @@ class Controller {
   const ControllerParams& params() const { return p_; }
   const PrescribedMotion& motion() const { return motion_; }
   double resume_offset() const { return k_; }  // k = ln((1 - eps)/eps)
+
+  // Checkpoints: the trackers, the state, the events (the plan) and the last step's time;
+  // the parameters and the motion are the run's flags, rebuilt before loading.
+  void save_state(io::StateWriter& out) const;
+  void load_state(io::StateReader& in);
 
  private:
   ControllerParams p_;

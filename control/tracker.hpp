@@ -53,6 +53,18 @@ class StallTracker {
   // there. No second warm-up: the warm-up is for the start transient of the run.
   void rearm();
 
+  // What a checkpoint keeps of it (the parameters come from the run's flags).
+  struct State {
+    double reference, sigma;
+    bool tracking;
+  };
+  State state() const { return {reference_, sigma_, tracking_}; }
+  void restore(const State& s) {
+    reference_ = s.reference;
+    sigma_ = s.sigma;
+    tracking_ = s.tracking;
+  }
+
  private:
   TrackerParams p_;
   double reference_ = kInitialReference;

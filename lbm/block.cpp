@@ -123,6 +123,28 @@ void Block<T>::fold_wall_ghosts() {
   });
 }
 
+template <typename T>
+void Block<T>::save_state(io::StateWriter& out) const {
+  out.section("block");
+  out.put(std::int32_t(sizeof(T)));
+  out.put(std::int32_t(nx_));
+  out.put(std::int32_t(ny_));
+  out.put(std::int32_t(parity_));
+  for (int i = 0; i < Q; ++i) out.put_array(slot_[i], slot_values());
+}
+
+template <typename T>
+void Block<T>::load_state(io::StateReader& in) {
+  in.section("block");
+  const auto size = in.get<std::int32_t>(), nx = in.get<std::int32_t>(), ny = in.get<std::int32_t>();
+  if (size != std::int32_t(sizeof(T)) || nx != nx_ || ny != ny_)
+    throw io::StateError("state image: a block of " + std::to_string(nx) + "x" + std::to_string(ny) + " with " +
+                         std::to_string(size) + "-byte reals, this run has " + std::to_string(nx_) + "x" +
+                         std::to_string(ny_) + " with " + std::to_string(sizeof(T)));
+  parity_ = in.get<std::int32_t>() & 1;
+  for (int i = 0; i < Q; ++i) in.get_array(slot_[i], slot_values());
+}
+
 template class Block<float>;
 template class Block<double>;
 

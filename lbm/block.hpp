@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "lbm/d2q9.hpp"
+#include "lbm/io/state.hpp"
 
 namespace lbstall {
 
@@ -121,7 +122,13 @@ class Block {
   void fill_wall_ghosts();
   void fold_wall_ghosts();
 
+  // Checkpoints: every stored value (ghosts included) and the parity, exactly; loading
+  // refuses an image of another block size or real type.
+  void save_state(io::StateWriter& out) const;
+  void load_state(io::StateReader& in);
+
  private:
+  std::size_t slot_values() const { return static_cast<std::size_t>(lead_ + (ny_ + 2) * stride_); }
   bool wall_ghost(int x, int y) const;
   // Periodic image of ghost cell (x, y), or false if the axis it leaves is not periodic.
   bool image(int x, int y, int& ix, int& iy) const;

@@ -2,6 +2,8 @@
 // read through the parity-aware accessor so they are valid after any step.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "lbm/block.hpp"
@@ -58,6 +60,58 @@ Totals totals_where(const Block<T>& b, Skip&& skip) {
 template <typename T>
 Totals totals(const Block<T>& b) {
   return totals_where(b, [](int, int) { return false; });
+}
+
+// Divergence check (DESIGN.md §5): the first cell, in row order, whose state is not a
+// physical one: a NaN or infinity, a density outside (rho_min, rho_max), or a speed above
+// max_speed (a Mach limit: the lattice's equilibrium is only valid for |u| << c_s). Cells
+// where skip(x, y) is true (solid, covered) are not checked. One pass over the block, like
+// totals(): cheap if done every few hundred cell updates of it.
+struct Instability {
+  bool found = false;
+  int x = 0, y = 0;
+  double rho = 0, speed = 0;
+  const char* what = "";
+};
+struct StabilityLimits {
+  double rho_min = 0.5, rho_max = 2.0;
+  double max_speed = 0.4;  // lattice units: Mach 0.69
+};
+
+template <typename T, typename Skip>
+Instability find_instability_where(const Block<T>& b, const StabilityLimits& lim, Skip&& skip) {
+  int first_row = b.ny();
+#pragma omp parallel for schedule(static) reduction(min : first_row)
+  for (int y = 0; y < b.ny(); ++y)
+    for (int x = 0; x < b.nx(); ++x) {
+      if (skip(x, y)) continue;
+      T g[d2q9::Q];
+      b.load(x, y, g);
+      const auto m = cell_moments(g);
+      const double rho = 1.0 + double(m.drho), ux = double(m.jx) / rho, uy = double(m.jy) / rho;
+      // Written so that NaN fails every comparison into the unstable branch.
+      if (!(rho > lim.rho_min && rho < lim.rho_max && ux * ux + uy * uy <= lim.max_speed * lim.max_speed)) {
+        first_row = std::min(first_row, y);
+        break;
+      }
+    }
+  Instability r;
+  if (first_row == b.ny()) return r;
+  for (int x = 0; x < b.nx(); ++x) {
+    if (skip(x, first_row)) continue;
+    T g[d2q9::Q];
+    b.load(x, first_row, g);
+    const auto m = cell_moments(g);
+    const double rho = 1.0 + double(m.drho), ux = double(m.jx) / rho, uy = double(m.jy) / rho;
+    const double speed = std::sqrt(ux * ux + uy * uy);
+    if (!std::isfinite(rho) || !std::isfinite(speed)) r.what = "not a number";
+    else if (!(rho > lim.rho_min && rho < lim.rho_max)) r.what = "density out of bounds";
+    else if (speed > lim.max_speed) r.what = "speed above the Mach limit";
+    else continue;
+    r = {true, x, first_row, rho, speed, r.what};
+    return r;
+  }
+  return r;
 }
 
 }  // namespace lbstall

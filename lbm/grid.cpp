@@ -371,6 +371,44 @@ std::vector<long> Grid<T>::uncovered_cells_per_level() const {
   return n;
 }
 
+template <typename T>
+void Grid<T>::save_state(io::StateWriter& out) const {
+  out.section("grid");
+  out.put(std::int32_t(levels()));
+  for (const Level& lev : levels_) {
+    out.put(lev.rect);
+    lev.block->save_state(out);
+    if (lev.fine) {
+      // prev and now are the coarse states at t - 1 and t; next is rewritten before use.
+      out.put(lev.fine->prev);
+      out.put(lev.fine->now);
+      out.put(std::uint8_t(lev.fine->has_prev));
+    }
+  }
+  out.put(std::uint8_t(started_));
+  out.put(std::int64_t(coarse_steps_));
+}
+
+template <typename T>
+void Grid<T>::load_state(io::StateReader& in) {
+  in.section("grid");
+  if (in.get<std::int32_t>() != levels()) throw io::StateError("state image: another number of grid levels");
+  for (int l = 0; l < levels(); ++l) {
+    Level& lev = levels_[l];
+    const auto r = in.get<LevelRect>();
+    if (r.x0 != lev.rect.x0 || r.y0 != lev.rect.y0 || r.nx != lev.rect.nx || r.ny != lev.rect.ny)
+      throw io::StateError("state image: level " + std::to_string(l) + " has another extent");
+    lev.block->load_state(in);
+    if (lev.fine) {
+      in.get_exact(lev.fine->prev, lev.fine->prev.size(), "a coupling buffer");
+      in.get_exact(lev.fine->now, lev.fine->now.size(), "a coupling buffer");
+      lev.fine->has_prev = in.get<std::uint8_t>() != 0;
+    }
+  }
+  started_ = in.get<std::uint8_t>() != 0;
+  coarse_steps_ = static_cast<long>(in.get<std::int64_t>());
+}
+
 template class Grid<float>;
 template class Grid<double>;
 

@@ -118,6 +118,12 @@ class Grid {
   void set_step_hook(std::function<void(int level)> hook) { hook_ = std::move(hook); }
   long coarse_steps() const { return coarse_steps_; }
 
+  // Checkpoints, between two advance() calls: every level's populations and the coupling
+  // state that outlives a coarse step (the previous coarse time levels), so that a loaded
+  // grid continues bitwise as the saved one would. Loading refuses another layout.
+  void save_state(io::StateWriter& out) const;
+  void load_state(io::StateReader& in);
+
   // Mass and momentum over all levels, each cell counted once (covered cells skipped),
   // weighted by its area in finest cells.
   Totals totals() const;

@@ -31,6 +31,16 @@ class Handle {
 
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  // Gives up ownership / takes ownership of another id (closing the one held).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
+  void reset(hid_t id) {
+    if (id_ >= 0) close_(id_);
+    id_ = id;
+  }
 
  private:
   hid_t id_;
@@ -127,9 +137,34 @@ void write_dataset(hid_t file, const std::string& filename, const std::string& p
 
 }  // namespace
 
-H5File::H5File(const std::string& filename) : filename_(filename) {
+H5File::H5File(const std::string& filename, Mode mode) : filename_(filename) {
   silence_hdf5_errors();
-  id_ = H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (mode == Mode::read) {
+    id_ = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id_ < 0) throw std::runtime_error("cannot open '" + filename + "' as an HDF5 file");
+    return;
+  }
+  // Evictions off: see the class comment (crash safety). The cache then holds all dirty
+  // metadata until the next flush, a few MB for a run file.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5AC_cache_config_t mdc;
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  if (!fapl.valid() || H5Pget_mdc_config(fapl.get(), &mdc) < 0)
+    throw std::runtime_error("cannot configure HDF5 for '" + filename + "'");
+  mdc.evictions_enabled = 0;
+  mdc.incr_mode = H5C_incr__off;
+  mdc.flash_incr_mode = H5C_flash_incr__off;
+  mdc.decr_mode = H5C_decr__off;
+  if (H5Pset_mdc_config(fapl.get(), &mdc) < 0) throw std::runtime_error("cannot configure HDF5 for '" + filename + "'");
+  if (mode == Mode::append) {
+    id_ = H5Fopen(filename.c_str(), H5F_ACC_RDWR, fapl.get());
+    if (id_ < 0) throw std::runtime_error("cannot reopen '" + filename + "' to continue writing it");
+    return;
+  }
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!fcpl.valid() || H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1) < 0)
+    throw std::runtime_error("cannot configure HDF5 for '" + filename + "'");
+  id_ = H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (id_ < 0) throw std::runtime_error("cannot create output file '" + filename + "'");
 }
 
@@ -230,6 +265,136 @@ void H5File::append(const std::string& path, double value) {
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, size, nullptr, one, nullptr) < 0 ||
       H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT, &value) < 0)
     fail("append to time series", path, filename_);
+}
+
+void H5File::write_bytes(const std::string& path, const std::vector<unsigned char>& bytes) {
+  silence_hdf5_errors();
+  if (path_exists(id_, path)) fail("write dataset (it already exists)", path, filename_);
+  const hsize_t dims[1] = {bytes.size()};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  Handle lcpl(intermediate_groups_lcpl(), H5Pclose);
+  if (!space.valid() || !lcpl.valid()) fail("prepare dataset", path, filename_);
+  Handle dset(H5Dcreate2(id_, path.c_str(), H5T_STD_U8LE, space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Dclose);
+  if (!dset.valid()) fail("create dataset", path, filename_);
+  if (!bytes.empty() && H5Dwrite(dset.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0)
+    fail("write dataset", path, filename_);
+}
+
+namespace {
+
+// Opens dataset `path` and returns its element count, checking its class.
+hsize_t open_dataset(hid_t file, const std::string& filename, const std::string& path, H5T_class_t cls,
+                     std::size_t size, Handle& out) {
+  silence_hdf5_errors();
+  if (!path_exists(file, path)) fail("find dataset", path, filename);
+  Handle dset(H5Dopen2(file, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!dset.valid()) fail("open dataset", path, filename);
+  Handle type(H5Dget_type(dset.get()), H5Tclose);
+  if (!type.valid() || H5Tget_class(type.get()) != cls || H5Tget_size(type.get()) != size)
+    fail("read dataset (unexpected type)", path, filename);
+  Handle space(H5Dget_space(dset.get()), H5Sclose);
+  const hssize_t n = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  if (n < 0) fail("read dataset shape", path, filename);
+  out.reset(dset.release());
+  return static_cast<hsize_t>(n);
+}
+
+}  // namespace
+
+std::vector<unsigned char> H5File::read_bytes(const std::string& path) const {
+  Handle dset(-1, H5Dclose);
+  const hsize_t n = open_dataset(id_, filename_, path, H5T_INTEGER, 1, dset);
+  std::vector<unsigned char> v(n);
+  if (n > 0 && H5Dread(dset.get(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    fail("read dataset", path, filename_);
+  return v;
+}
+
+std::vector<double> H5File::read(const std::string& path) const {
+  Handle dset(-1, H5Dclose);
+  const hsize_t n = open_dataset(id_, filename_, path, H5T_FLOAT, 8, dset);
+  std::vector<double> v(n);
+  if (n > 0 && H5Dread(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+    fail("read dataset", path, filename_);
+  return v;
+}
+
+namespace {
+
+// Opens attribute object@name; false if it is missing. Checks the type class.
+bool open_attribute(hid_t file, const std::string& filename, const std::string& object, const std::string& name,
+                    H5T_class_t cls, Handle& attr) {
+  silence_hdf5_errors();
+  const std::string where = object + "@" + name;
+  if (!path_exists(file, object)) return false;
+  const htri_t present = H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT);
+  if (present < 0) fail("query attribute", where, filename);
+  if (present == 0) return false;
+  Handle a(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle type(a.valid() ? H5Aget_type(a.get()) : -1, H5Tclose);
+  if (!type.valid() || H5Tget_class(type.get()) != cls) fail("read attribute (unexpected type)", where, filename);
+  attr.reset(a.release());
+  return true;
+}
+
+}  // namespace
+
+bool H5File::get_attribute(const std::string& object, const std::string& name, std::string& value) const {
+  Handle attr(-1, H5Aclose);
+  if (!open_attribute(id_, filename_, object, name, H5T_STRING, attr)) return false;
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.valid() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    fail("prepare string attribute", object + "@" + name, filename_);
+  char* text = nullptr;
+  if (H5Aread(attr.get(), type.get(), &text) < 0 || !text) fail("read attribute", object + "@" + name, filename_);
+  value = text;
+  H5free_memory(text);
+  return true;
+}
+
+bool H5File::get_attribute(const std::string& object, const std::string& name, double& value) const {
+  Handle attr(-1, H5Aclose);
+  if (!open_attribute(id_, filename_, object, name, H5T_FLOAT, attr)) return false;
+  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("read attribute", object + "@" + name, filename_);
+  return true;
+}
+
+bool H5File::get_attribute(const std::string& object, const std::string& name, std::int64_t& value) const {
+  Handle attr(-1, H5Aclose);
+  if (!open_attribute(id_, filename_, object, name, H5T_INTEGER, attr)) return false;
+  if (H5Aread(attr.get(), H5T_NATIVE_INT64, &value) < 0) fail("read attribute", object + "@" + name, filename_);
+  return true;
+}
+
+std::vector<std::string> H5File::children(const std::string& group) const {
+  silence_hdf5_errors();
+  std::vector<std::string> names;
+  if (!path_exists(id_, group)) return names;
+  Handle g(H5Gopen2(id_, group.c_str(), H5P_DEFAULT), H5Gclose);
+  H5G_info_t info;
+  if (!g.valid() || H5Gget_info(g.get(), &info) < 0) fail("list group", group, filename_);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail("list group", group, filename_);
+    std::string name(static_cast<std::size_t>(len), '\0');
+    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+    names.push_back(name);
+  }
+  return names;
+}
+
+void H5File::truncate(const std::string& path, std::size_t n) {
+  Handle dset(-1, H5Dclose);
+  const hsize_t size = open_dataset(id_, filename_, path, H5T_FLOAT, 8, dset);
+  if (n > size) fail("truncate (it is shorter)", path, filename_);
+  const hsize_t new_size[1] = {n};
+  if (H5Dset_extent(dset.get(), new_size) < 0) fail("truncate", path, filename_);
+}
+
+void H5File::remove(const std::string& path) {
+  silence_hdf5_errors();
+  if (H5Ldelete(id_, path.c_str(), H5P_DEFAULT) < 0) fail("remove", path, filename_);
 }
 
 void H5File::flush() {

@@ -10,12 +10,23 @@
 
 namespace lbstall::io {
 
-// An HDF5 file opened for writing (created, truncating any old file). Paths are absolute
-// HDF5 paths ("/snapshots/000010/rho"); missing parent groups are created on demand.
-// Every call throws std::runtime_error naming the path on failure.
+// An HDF5 file: created (truncating any old file), reopened to continue writing, or opened
+// read-only. Paths are absolute HDF5 paths ("/snapshots/000010/rho"); missing parent groups
+// are created on demand. Every call throws std::runtime_error naming the path on failure.
+//
+// Crash safety of files written (issue: a run killed with SIGKILL leaves a readable file).
+// HDF5 1.10 has no journal: the file on disk is consistent after flush(), and becomes
+// inconsistent only if metadata changed since reaches the disk partly. Two settings keep
+// everything between two flushes off the structures the last flush wrote: metadata-cache
+// evictions are off (dirty metadata reaches the disk only in flush() or close), and file
+// space is never reused (free-space strategy NONE: whatever the last flushed metadata
+// points at stays untouched; new data and metadata go past its end). A kill between
+// flushes then leaves the file as of the last flush plus unreferenced bytes; only a kill
+// during a flush itself (milliseconds) can leave it damaged.
 class H5File {
  public:
-  explicit H5File(const std::string& filename);
+  enum class Mode { create, append, read };
+  explicit H5File(const std::string& filename, Mode mode = Mode::create);
   ~H5File();
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
@@ -38,6 +49,21 @@ class H5File {
 
   // Appendable, chunked 1-D float64 dataset (for /timeseries): created on first append.
   void append(const std::string& path, double value);
+
+  // An opaque byte array (uint8), and reading one back.
+  void write_bytes(const std::string& path, const std::vector<unsigned char>& bytes);
+  std::vector<unsigned char> read_bytes(const std::string& path) const;
+  // A float64 dataset of any shape, flattened.
+  std::vector<double> read(const std::string& path) const;
+  // Attributes; false if the attribute is missing, throws if it has another type.
+  bool get_attribute(const std::string& object, const std::string& name, std::string& value) const;
+  bool get_attribute(const std::string& object, const std::string& name, double& value) const;
+  bool get_attribute(const std::string& object, const std::string& name, std::int64_t& value) const;
+  // The names in a group (sorted by name).
+  std::vector<std::string> children(const std::string& group) const;
+  // Shortens an appendable 1-D dataset to its first n values (n <= its length).
+  void truncate(const std::string& path, std::size_t n);
+  void remove(const std::string& path);
 
   void flush();
 

@@ -76,4 +76,40 @@ template std::vector<XdmfGrid> write_grid_snapshot(H5File&, const std::string&, 
 template std::vector<XdmfGrid> write_grid_snapshot(H5File&, const std::string&, const Grid<double>&, double,
                                                    const Scales&, const std::vector<double>*);
 
+void save_xdmf_grids(StateWriter& out, const std::vector<XdmfGrid>& grids) {
+  out.section("xdmf grids");
+  out.put(std::uint64_t(grids.size()));
+  for (const XdmfGrid& g : grids) {
+    out.put(g.group);
+    out.put(g.time);
+    out.put(g.origin_x);
+    out.put(g.origin_y);
+    out.put(g.spacing);
+    out.put(std::uint64_t(g.nx));
+    out.put(std::uint64_t(g.ny));
+    out.put(std::uint64_t(g.fields.size()));
+    for (const std::string& f : g.fields) out.put(f);
+  }
+}
+
+std::vector<XdmfGrid> load_xdmf_grids(StateReader& in) {
+  in.section("xdmf grids");
+  const auto n = in.get<std::uint64_t>();
+  std::vector<XdmfGrid> grids;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    XdmfGrid g;
+    in.get(g.group);
+    in.get(g.time);
+    in.get(g.origin_x);
+    in.get(g.origin_y);
+    in.get(g.spacing);
+    g.nx = in.get<std::uint64_t>();
+    g.ny = in.get<std::uint64_t>();
+    const auto fields = in.get<std::uint64_t>();
+    for (std::uint64_t f = 0; f < fields; ++f) g.fields.push_back(in.get<std::string>());
+    grids.push_back(std::move(g));
+  }
+  return grids;
+}
+
 }  // namespace lbstall::io

@@ -7,6 +7,7 @@
 #include "lbm/block.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/io/hdf5_file.hpp"
+#include "lbm/io/state.hpp"
 
 namespace lbstall::io {
 
@@ -34,6 +35,10 @@ XdmfGrid write_snapshot(H5File& file, const std::string& group, const Block<T>& 
 template <typename T>
 std::vector<XdmfGrid> write_grid_snapshot(H5File& file, const std::string& group, const Grid<T>& grid, double t,
                                           const Scales& finest, const std::vector<double>* finest_fluid = nullptr);
+
+// The sidecar's grid list in a checkpoint (cases/checkpoint.hpp), and back.
+void save_xdmf_grids(StateWriter& out, const std::vector<XdmfGrid>& grids);
+std::vector<XdmfGrid> load_xdmf_grids(StateReader& in);
 
 // "/snapshots/000042" for index 42.
 std::string snapshot_group(int index);

@@ -1,0 +1,82 @@
+// Long runs survive (DESIGN.md §5): checkpoints, restart, and a clean stop on SIGINT /
+// SIGTERM, shared by every case binary.
+//
+// A checkpoint is an HDF5 file holding one state image (lbm/io/state.hpp: populations of
+// every level, walls, body, controller, the time loop's position and what the run file
+// holds so far) with the case, the code version, the run's configuration and a checksum
+// as attributes. It is written under a temporary name, synced, and renamed over the last
+// one: a crash while writing leaves the previous checkpoint intact. A restart rebuilds
+// the run from the same flags, loads the image and continues the run file where the
+// checkpoint left it (time series cut to its length, later snapshots removed), so that
+// the restarted run's file is bitwise the uninterrupted run's (tests/check_restart.sh).
+#pragma once
+
+#include <csignal>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cases/cli.hpp"
+#include "lbm/io/hdf5_file.hpp"
+#include "lbm/io/state.hpp"
+
+namespace lbstall::run {
+
+struct CheckpointOptions {
+  double every = 0;     // --checkpoint-every, simulated time; 0: none (SIGINT/SIGTERM still write one)
+  std::string path;     // --checkpoint; "": the run file's name with .checkpoint.h5
+  std::string restart;  // --restart FILE
+  double stop_at = 0;   // --stop-at: checkpoint and stop there (a queue's time slice); 0: never
+
+  void add_flags(cli::Parser& cli, const char* time_unit);
+  // Checks the flags against the run's end time and output path (exit 2 naming the flag).
+  void check(const cli::Parser& cli, double t_end, const std::string& out);
+  bool restarting() const { return !restart.empty(); }
+};
+
+// The run's configuration as text: every flag and its value except those a restart may
+// change (end time, threads, progress, the checkpoint flags themselves, the output file).
+std::string configuration(const cli::Parser& cli);
+
+// What a case's loop calls: when to checkpoint, the signal flag, writing and reading.
+class Checkpointer {
+ public:
+  // steps_per_checkpoint, stop_step: in the loop's steps (0: never).
+  Checkpointer(const CheckpointOptions& o, std::string program, std::string configuration,
+               long steps_per_checkpoint, long stop_step);
+
+  // After step k of the loop: true if a checkpoint is due (interval, --stop-at, or a
+  // signal arrived).
+  bool due(long k) const;
+  // True if the loop must end after this checkpoint (--stop-at or a signal).
+  bool stop(long k) const;
+  // Writes the checkpoint of simulated time t with the state `fill` writes. Exits 2 with a
+  // message naming --checkpoint if the file cannot be written.
+  void write(double t, const std::function<void(io::StateWriter&)>& fill) const;
+  // The exit code after stop(): 0 for --stop-at, 128 + signal number for a signal, with a
+  // message on stderr saying how to continue.
+  int stopped(double t) const;
+
+  // The state image of --restart, checked against this run (case, code version,
+  // configuration, checksum); exits 2 naming --restart on any mismatch or damage.
+  std::vector<unsigned char> read_restart(const cli::Parser& cli) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  CheckpointOptions o_;
+  std::string program_, configuration_, file_;
+  long every_, stop_step_;
+};
+
+// SIGINT and SIGTERM set a flag (the first one: a second one kills as usual) that
+// Checkpointer::due() reads; 0 until one arrives.
+void catch_stop_signals();
+int stop_signal();
+
+// Continues a run file from a checkpoint: every /timeseries dataset cut to `samples`
+// values, /snapshots/N and /surface/N with N >= snapshots removed; exits 2 naming --out if
+// the file is not the run the checkpoint belongs to (another configuration, fewer samples).
+void resume_run_file(const cli::Parser& cli, io::H5File& file, const std::string& configuration,
+                     std::uint64_t samples, int snapshots);
+
+}  // namespace lbstall::run
