@@ -92,3 +92,7 @@ add_test(NAME case_a_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inp
          "--threads -1 --> --threads" "--domain 2 --> --domain"
          "--sample-every 1e300 --> --sample-every" "--snapshot-every 1e300 --> --snapshot-every")
 set_tests_properties(case_a_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+# Long runs survive (issue 7): restart bitwise, SIGKILL/SIGTERM, damaged checkpoints, divergence.
+add_test(NAME restart_and_crash_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh
+         $<TARGET_FILE:taylor_green> $<TARGET_FILE:case_a> ${PROJECT_SOURCE_DIR}/postproc)
+set_tests_properties(restart_and_crash_safety PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
