@@ -406,8 +406,10 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   geometry::Pose pose = setup.body.pose();
   pose.alpha = prescribed->at(0).alpha;
   setup.body.set_pose(pose);
-  return o.real == "float" ? run<float>(o, cli, setup, spec, *controller, d.program, snap_alphas, snap_times)
-                           : run<double>(o, cli, setup, spec, *controller, d.program, snap_alphas, snap_times);
+  return run::guarded(d.program, [&] {
+    return o.real == "float" ? run<float>(o, cli, setup, spec, *controller, d.program, snap_alphas, snap_times)
+                             : run<double>(o, cli, setup, spec, *controller, d.program, snap_alphas, snap_times);
+  });
 }
 
 }  // namespace lbstall::study

@@ -38,6 +38,18 @@ void write_parameters(io::H5File& file, const cli::Parser& cli, const std::strin
   }
 }
 
+int guarded(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: out of memory during the run; the run file keeps what was written up to its last flush\n", program);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: --out: %s (disk full or removed?); the run file keeps what was written up to its last flush\n",
+                 program, e.what());
+  }
+  return 2;
+}
+
 Progress::Progress(long total_steps, double cells_per_step, bool quiet, double interval_s, long first_step)
     : total_(total_steps), cells_(cells_per_step), quiet_(quiet), interval_(interval_s),
       start_(Clock::now()), last_(start_), first_(first_step), last_step_(first_step) {}

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -22,6 +23,11 @@ std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::strin
 // Root attributes: case name, code version, every flag (numbers as float64, the rest as
 // text), and the configuration a restart must match (cases/checkpoint.hpp).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
+
+// Runs a case's time loop; an exception escaping it (the run file's disk full or gone,
+// memory exhausted) is one line on stderr and exit code 2, never an abort: the run file
+// keeps what its last flush wrote (lbm/io/hdf5_file.hpp), and the last checkpoint stays.
+int guarded(const char* program, const std::function<int()>& body);
 
 // A progress line at most every `interval` seconds: simulated time, a case-specific note,
 // the step rate in MLUPS and the estimated time left. Silent when quiet.

@@ -227,5 +227,7 @@ int main(int argc, char** argv) {
   if (o.threads > 1) cli.fail("--threads", "this build has no OpenMP (LBSTALL_OPENMP=OFF)");
 #endif
 
-  return o.real == "float" ? run<float>(o, cli, kind, tau) : run<double>(o, cli, kind, tau);
+  return run::guarded("taylor_green", [&] {
+    return o.real == "float" ? run<float>(o, cli, kind, tau) : run<double>(o, cli, kind, tau);
+  });
 }

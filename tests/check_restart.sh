@@ -140,4 +140,21 @@ grep -q "diverged at t = .* at cell (" div.txt || fail "divergence message: $(ca
 "$py" -c "
 import h5py; f = h5py.File('div.h5', 'r'); print('diverged file readable:', f['timeseries/t'].shape[0], 'samples, diverged_at', f.attrs['diverged_at'])" || fail "diverged file unreadable"
 
+# 7. A disk that fills up during the run: one line naming --out, exit 2 (no abort), and the
+# file readable up to its last flush. Needs a small tmpfs (root with mount rights, as on the
+# CI machine); skipped, and said so, where it cannot be mounted.
+refused --out "$tg" $TG --out /dev/full
+mkdir -p tiny
+if mount -t tmpfs -o size=600k tmpfs tiny 2>/dev/null; then
+  trap 'umount "$dir/tiny" 2>/dev/null; rm -rf "$dir"' EXIT
+  "$tg" $TG --snapshot-every 0.05 --out tiny/full.h5 >out.txt 2>err.txt; rc=$?
+  { [ $rc -eq 2 ] && [ "$(wc -l <err.txt)" -eq 1 ] && grep -q -- "--out" err.txt; } || fail "disk full: rc $rc, $(cat err.txt)"
+  "$py" -c "
+import h5py; f = h5py.File('tiny/full.h5', 'r'); print('disk full: file readable,', f['timeseries/t'].shape[0], 'samples')" \
+    || fail "the run file on the full disk is unreadable"
+  umount tiny
+else
+  echo "disk-full check skipped: cannot mount a tmpfs here"
+fi
+
 [ $fails -eq 0 ] && echo "all restart checks passed" || { echo "$fails failures"; exit 1; }
