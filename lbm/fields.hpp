@@ -80,38 +80,42 @@ struct StabilityLimits {
 
 template <typename T, typename Skip>
 Instability find_instability_where(const Block<T>& b, const StabilityLimits& lim, Skip&& skip) {
+  // Density and speed of a cell; unstable unless both are in range (NaN is unstable: it
+  // fails every comparison).
+  auto state = [&b](int x, int y, double& rho, double& speed) {
+    T g[d2q9::Q];
+    b.load(x, y, g);
+    const auto m = cell_moments(g);
+    rho = 1.0 + double(m.drho);
+    speed = std::hypot(double(m.jx), double(m.jy)) / std::abs(rho);
+  };
+  auto stable = [&lim](double rho, double speed) {
+    return rho > lim.rho_min && rho < lim.rho_max && speed <= lim.max_speed;
+  };
   int first_row = b.ny();
 #pragma omp parallel for schedule(static) reduction(min : first_row)
   for (int y = 0; y < b.ny(); ++y)
     for (int x = 0; x < b.nx(); ++x) {
+      double rho, speed;
       if (skip(x, y)) continue;
-      T g[d2q9::Q];
-      b.load(x, y, g);
-      const auto m = cell_moments(g);
-      const double rho = 1.0 + double(m.drho), ux = double(m.jx) / rho, uy = double(m.jy) / rho;
-      // Written so that NaN fails every comparison into the unstable branch.
-      if (!(rho > lim.rho_min && rho < lim.rho_max && ux * ux + uy * uy <= lim.max_speed * lim.max_speed)) {
+      state(x, y, rho, speed);
+      if (!stable(rho, speed)) {
         first_row = std::min(first_row, y);
         break;
       }
     }
-  Instability r;
-  if (first_row == b.ny()) return r;
-  for (int x = 0; x < b.nx(); ++x) {
+  // The first unstable cell of that row, and why.
+  for (int x = 0; first_row < b.ny() && x < b.nx(); ++x) {
+    double rho, speed;
     if (skip(x, first_row)) continue;
-    T g[d2q9::Q];
-    b.load(x, first_row, g);
-    const auto m = cell_moments(g);
-    const double rho = 1.0 + double(m.drho), ux = double(m.jx) / rho, uy = double(m.jy) / rho;
-    const double speed = std::sqrt(ux * ux + uy * uy);
-    if (!std::isfinite(rho) || !std::isfinite(speed)) r.what = "not a number";
-    else if (!(rho > lim.rho_min && rho < lim.rho_max)) r.what = "density out of bounds";
-    else if (speed > lim.max_speed) r.what = "speed above the Mach limit";
-    else continue;
-    r = {true, x, first_row, rho, speed, r.what};
-    return r;
+    state(x, first_row, rho, speed);
+    if (stable(rho, speed)) continue;
+    const char* what = !std::isfinite(rho) || !std::isfinite(speed) ? "not a number"
+                       : !(rho > lim.rho_min && rho < lim.rho_max) ? "density out of bounds"
+                                                                     : "speed above the Mach limit";
+    return {true, x, first_row, rho, speed, what};
   }
-  return r;
+  return {};
 }
 
 }  // namespace lbstall
