@@ -397,8 +397,9 @@ class SnapshotWriter {
   int count_ = 0;
 };
 
-// Builds the flow of a case, or exits 2 naming `fit_flag` when the body does not fit and
-// `resolution_flag` when it cuts no link or the grid does not fit in memory.
+// Builds the flow of a case, or exits 2 naming `fit_flag` when the body does not fit or the
+// grid's own layout checks refuse the levels, and `resolution_flag` when it cuts no link or
+// the grid does not fit in memory.
 template <typename T, typename Cli>
 std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const char* fit_flag,
                                        const char* resolution_flag) {
@@ -408,6 +409,11 @@ std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const
     cli.fail(e.kind == SetupError::Kind::does_not_fit ? fit_flag : resolution_flag, e.what());
   } catch (const std::bad_alloc&) {
     cli.fail(resolution_flag, "the grid does not fit in memory");
+  } catch (const std::length_error&) {
+    cli.fail(resolution_flag, "the grid does not fit in memory");
+  } catch (const std::invalid_argument& e) {
+    // Level sizes and nesting margins (lbm/grid.cpp) the case's checks did not foresee.
+    cli.fail(fit_flag, std::string("the refined levels do not fit (") + e.what() + ")");
   }
 }
 

@@ -16,6 +16,7 @@
 //
 // --motion fixed | rotating (surface speed --rotation-rate x U, counter-clockwise) |
 // oscillating in-line, x(t) = x_c - A sin(2 pi f t).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -68,6 +69,12 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     cli.fail(fit && o.setup == "unconfined" ? "--refined-half" : "--cells-per-diameter", e.what());
   } catch (const std::bad_alloc&) {
     cli.fail("--cells-per-diameter", "the grid does not fit in memory");
+  } catch (const std::length_error&) {
+    cli.fail("--cells-per-diameter", "the grid does not fit in memory");
+  } catch (const std::invalid_argument& e) {
+    // The grid's own layout checks (level sizes, nesting margins): what the checks in
+    // main() do not foresee is still a flag error, not an abort.
+    cli.fail("--levels", std::string("the refined levels do not fit the domain (") + e.what() + ")");
   }
   auto file = run::open_output(cli, o.out);
   run::write_parameters(*file, cli, "cylinder");
@@ -182,13 +189,25 @@ int main(int argc, char** argv) {
     cli.fail("--cells-per-diameter", "must be a multiple of 10 in the channel (its height is 4.1 D)");
   if (!(o.u_lattice > 0 && o.u_lattice <= 0.15)) cli.fail("--u-lattice", "must be in (0, 0.15]");
   if (!(std::abs(o.rotation_rate) <= 2)) cli.fail("--rotation-rate", "must be within [-2, 2]");
+  if (o.motion == "rotating" && std::abs(o.rotation_rate) * o.u_lattice > 0.15)
+    cli.fail("--rotation-rate", "the surface moves faster than 0.15 lattice units per step (lower --u-lattice)");
   if (o.kc < 0 || !std::isfinite(o.kc)) cli.fail("--kc", "must be >= 0");
+  if (o.kc > 0 && (o.amplitude != Options{}.amplitude || o.frequency != Options{}.frequency))
+    cli.fail("--kc", "sets --amplitude and --frequency: give either --kc or those two");
   if (o.kc > 0) {
     o.amplitude = o.kc / (2 * std::numbers::pi);
     o.frequency = 1 / o.kc;
   }
   if (!(o.amplitude >= 0)) cli.fail("--amplitude", "must be >= 0");
   if (!(o.frequency > 0)) cli.fail("--frequency", "must be > 0");
+  // The oscillation resolved in time and slower than the lattice allows (|u| <= 0.15,
+  // the bound of --u-lattice): peak body speed 2 pi f A U in lattice units.
+  if (o.motion == "oscillating") {
+    if (o.frequency * o.u_lattice / o.cells_per_diameter > 0.01)
+      cli.fail("--frequency", "fewer than 100 lattice steps per period at this resolution");
+    if (2 * std::numbers::pi * o.frequency * o.amplitude * o.u_lattice > 0.15)
+      cli.fail("--amplitude", "the oscillating body moves faster than 0.15 lattice units per step");
+  }
   if (!(o.freestream >= 0 && o.freestream <= 2)) cli.fail("--freestream", "must be in [0, 2]");
   if (channel && o.freestream != 1) cli.fail("--freestream", "applies to the unconfined setup only");
   if (!(o.domain_x >= 4 && o.domain_x <= 1000)) cli.fail("--domain-x", "must be in [4, 1000] D");
@@ -196,7 +215,9 @@ int main(int argc, char** argv) {
   if (o.levels < 1 || o.levels > 8) cli.fail("--levels", "must be in [1, 8]");
   if (channel && o.levels != 1) cli.fail("--levels", "the channel runs on one uniform level");
   if (!(o.refined_half >= 1)) cli.fail("--refined-half", "must be >= 1 D");
-  if (o.sponge_cells < 0) cli.fail("--sponge-cells", "must be >= 0");
+  if (!channel && !(2 * o.refined_half < std::min(o.domain_x, o.domain_y)))
+    cli.fail("--refined-half", "the finest region must be smaller than the domain");
+  if (o.sponge_cells < 0 || o.sponge_cells > 100000) cli.fail("--sponge-cells", "must be in [0, 100000]");
   CollisionKind kind;
   if (!parse_collision(o.collision, kind)) cli.fail("--collision", "must be bgk, rr or kbc, got '" + o.collision + "'");
   const auto refill = boundary::parse_refill(o.refill);
@@ -204,8 +225,9 @@ int main(int argc, char** argv) {
   if (o.real != "float" && o.real != "double") cli.fail("--real", "must be float or double, got '" + o.real + "'");
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
   if (o.t_end * o.cells_per_diameter / o.u_lattice > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
-  if (!(o.sample_every > 0)) cli.fail("--sample-every", "must be > 0");
-  if (!(o.ramp >= 0 && o.ramp < o.t_end)) cli.fail("--ramp", "must be in [0, t-end)");
+  if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
+  if (!(o.ramp >= 0 && o.ramp <= 1e6)) cli.fail("--ramp", "must be in [0, 1e6]");
+  if (channel && !(o.ramp < o.t_end)) cli.fail("--ramp", "must be shorter than the run (--t-end)");
   if (o.surface_points < 16 || o.surface_points > 100000) cli.fail("--surface-points", "must be in [16, 100000]");
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
 #ifdef _OPENMP
@@ -271,6 +293,11 @@ int main(int argc, char** argv) {
     const int coarse = 1 << (o.levels - 1);
     const int sponge = o.sponge_cells > 0 ? o.sponge_cells : std::max(4, static_cast<int>(2 * D / coarse));
     s.far.sponge_width = {0, sponge, sponge, sponge};
+    {
+      const LevelRect& outer = s.grid.rects.back();
+      if (!(sponge < outer.nx && 2 * sponge < outer.ny))
+        cli.fail(o.sponge_cells > 0 ? "--sponge-cells" : "--domain-y", "the sponges leave no room for the flow");
+    }
     cx = o.center_x * D;
     cy = 0.5 * o.domain_y * D;
     const LevelRect& top = s.grid.rects.back();

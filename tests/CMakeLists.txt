@@ -96,3 +96,13 @@ set_tests_properties(case_a_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM
 add_test(NAME restart_and_crash_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh
          $<TARGET_FILE:taylor_green> $<TARGET_FILE:case_a> ${PROJECT_SOURCE_DIR}/postproc)
 set_tests_properties(restart_and_crash_safety PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
+# Every flag of every case binary driven with malformed values, unknown and repeated flags
+# and conflicting combinations: exit 0 or 2 with one line naming a flag, never a crash or hang.
+find_program(LBSTALL_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(LBSTALL_PYTHON3 NAMES python3)
+if(LBSTALL_PYTHON3)
+  add_test(NAME fuzz_flags COMMAND ${LBSTALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_flags.py
+           $<TARGET_FILE:taylor_green> $<TARGET_FILE:cylinder> $<TARGET_FILE:static_airfoil>
+           $<TARGET_FILE:case_a> $<TARGET_FILE:case_b>)
+  set_tests_properties(fuzz_flags PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+endif()
