@@ -67,9 +67,20 @@ void CheckpointOptions::check(const cli::Parser& cli, double t_end, const std::s
   if (!(every >= 0 && every <= 1e9)) cli.fail("--checkpoint-every", "must be in [0, 1e9]");
   if (!(stop_at >= 0 && stop_at <= 1e9)) cli.fail("--stop-at", "must be in [0, 1e9]");
   if (stop_at > 0 && stop_at >= t_end) cli.fail("--stop-at", "must be before --t-end");
-  if (path.empty()) path = std::filesystem::path(out).replace_extension(".checkpoint.h5").string();
+  const bool beside_out = path.empty();  // then its folder is --out's, which open_output checks
+  if (beside_out) path = std::filesystem::path(out).replace_extension(".checkpoint.h5").string();
   if (std::filesystem::path(path).extension() == ".tmp") cli.fail("--checkpoint", "must not end in .tmp (the partial file's name)");
   if (path == out) cli.fail("--checkpoint", "must differ from --out");
+  if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--checkpoint", "must not end in .xmf (the sidecar's name)");
+  if (!beside_out) {
+    // Where the checkpoint goes must be writable now, not first found out at the first
+    // checkpoint, hours into the run.
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) cli.fail("--checkpoint", "'" + path + "' is a directory");
+    const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+    if (ec || !std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
+      cli.fail("--checkpoint", "cannot write into '" + dir.string() + "'");
+  }
   if (restarting()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(restart, ec)) cli.fail("--restart", "no such file '" + restart + "'");

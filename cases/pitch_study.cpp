@@ -1,5 +1,6 @@
 #include "cases/pitch_study.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -385,12 +386,21 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   spec.collision = kind;
   // The finest level covers every angle the run can take: the prescribed motion's range
   // over the run and the control target.
+  // Sampled at least every 0.01 c/U (the motions vary on >= 1/omega >= 0.2 c/U).
   spec.alpha_min = spec.alpha_max = ctl.alpha_target_deg * control::kRadPerDegree;
-  for (int k = 0; k <= 4000; ++k) {
-    const double a = prescribed->at(o.t_end * k / 4000).alpha;
-    spec.alpha_min = std::min(spec.alpha_min, a);
-    spec.alpha_max = std::max(spec.alpha_max, a);
+  double rate_max = 0;
+  const long angle_samples = std::clamp(static_cast<long>(std::ceil(o.t_end / 0.01)), 4000L, 1000000L);
+  for (long k = 0; k <= angle_samples; ++k) {
+    const control::PitchState p = prescribed->at(o.t_end * double(k) / double(angle_samples));
+    spec.alpha_min = std::min(spec.alpha_min, p.alpha);
+    spec.alpha_max = std::max(spec.alpha_max, p.alpha);
+    rate_max = std::max(rate_max, std::abs(p.alpha_dot));
   }
+  // The trailing edge, 0.75 c from the pivot, must stay well below the lattice's speed
+  // limit: 1.5 rad per c/U moves it at 1.1 U (the paper's rates: 0.05 and 0.17).
+  if (!(rate_max <= 1.5))
+    cli.fail(case_b ? "--omega" : "--pitch-rate",
+             "the motion pitches faster than 1.5 rad per c/U" + std::string(case_b ? " (amplitude x omega)" : ""));
   if (spec.cells_per_chord / (1 << (spec.levels - 1)) < 2)
     cli.fail("--levels", "too many for the resolution: the coarsest level would have < 2 cells per chord");
   bodyflow::Setup setup;

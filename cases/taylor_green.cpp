@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   cli.option("real", o.real, "stored real type: float | double");
   cli.option("t-end", o.t_end, "end time in L/U (> 0)");
   cli.option("sample-every", o.sample_every, "time-series interval in L/U (> 0)");
-  cli.option("snapshot-every", o.snapshot_every, "field-snapshot interval in L/U (0 = first and last only)");
+  cli.option("snapshot-every", o.snapshot_every, "field-snapshot interval in L/U (0 or longer than the run: first and last only)");
   cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
   cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", o.quiet, "no progress line");
@@ -207,6 +207,8 @@ int main(int argc, char** argv) {
     if (!(tau > 0.5)) cli.fail("--re", "too large: tau rounds to 1/2 (zero viscosity)");
   } else if (!(o.tau > 0.5)) {
     cli.fail("--tau", "must be > 0.5 (tau <= 1/2 means zero or negative viscosity)");
+  } else if (!(o.tau <= 10)) {
+    cli.fail("--tau", "must be <= 10 (beyond, the lattice's viscosity error dominates: Re = U N / nu < 1 anyway)");
   } else {
     // --tau sets the viscosity; record the Reynolds number it implies.
     o.re = o.ma * std::sqrt(d2q9::cs2) * o.n / d2q9::viscosity(o.tau);
@@ -217,8 +219,9 @@ int main(int argc, char** argv) {
     if (steps < 1) cli.fail("--t-end", "shorter than one lattice step");
     if (steps > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
   }
-  if (!(o.sample_every > 0)) cli.fail("--sample-every", "must be > 0");
-  if (!(o.snapshot_every >= 0)) cli.fail("--snapshot-every", "must be >= 0");
+  if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
+  // Longer than the run: the first and the last snapshot only, as 0.
+  if (!(o.snapshot_every >= 0 && o.snapshot_every <= 1e9)) cli.fail("--snapshot-every", "must be in [0, 1e9]");
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
   o.checkpoint.check(cli, o.t_end, o.out);
 #ifdef _OPENMP

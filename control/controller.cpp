@@ -80,9 +80,9 @@ Jet logistic(double gamma) {
 Controller::Controller(const ControllerParams& p, const PrescribedMotion& motion)
     : p_(p), motion_(motion), lesp_(p.tracking), bef_(p.tracking) {
   require(p.alpha_target_deg > -90 && p.alpha_target_deg < 90, "--alpha-target", "must be in (-90, 90) degrees");
-  require(p.blend_time > 0 && std::isfinite(p.blend_time), "--blend-time", "must be > 0");
+  require(p.blend_time > 0 && p.blend_time <= 1000, "--blend-time", "must be in (0, 1000]");
   if (p.after == AfterControl::resume) {
-    require(p.resume_length > 0 && std::isfinite(p.resume_length), "--resume-length", "must be > 0");
+    require(p.resume_length > 0 && p.resume_length <= 1000, "--resume-length", "must be in (0, 1000]");
     // k = ln((1 - eps)/eps) > 0 needs eps < 1/2.
     require(p.resume_epsilon > 0 && p.resume_epsilon < 0.5, "--resume-epsilon", "must be in (0, 0.5)");
   }

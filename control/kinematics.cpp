@@ -69,13 +69,14 @@ double log_cosh(double x) {
 
 PrescribedMotion::PrescribedMotion(const MotionParams& p) : p_(p) {
   require(is_angle(p.alpha0_deg), "--alpha0", "must be in (-90, 90) degrees");
-  if (p.kind != MotionKind::constant) require(p.t_ramp > 0 && std::isfinite(p.t_ramp), "--t-ramp", "must be > 0");
-  if (p.kind == MotionKind::ramp) require(std::isfinite(p.pitch_rate), "--pitch-rate", "must be finite");
+  if (p.kind != MotionKind::constant) require(p.t_ramp > 0 && p.t_ramp <= 1000, "--t-ramp", "must be in (0, 1000]");
+  if (p.kind == MotionKind::ramp) require(std::abs(p.pitch_rate) <= 1, "--pitch-rate",
+                                         "must be in [-1, 1] rad per c/U (at 1 the trailing edge moves at 0.75 U; the paper's is 0.05)");
   if (p.kind == MotionKind::gaussian_sine) {
     require(is_angle(p.amplitude_deg), "--amplitude", "must be in (-90, 90) degrees");
-    require(p.omega > 0 && std::isfinite(p.omega), "--omega", "must be > 0");
-    require(std::isfinite(p.t_center), "--t-center", "must be finite");
-    require(p.t_width > 0 && std::isfinite(p.t_width), "--t-width", "must be > 0");
+    require(p.omega > 0 && p.omega <= 5, "--omega", "must be in (0, 5] rad per c/U (the paper's is 0.28)");
+    require(std::abs(p.t_center) <= 1e4, "--t-center", "must be in [-1e4, 1e4]");
+    require(p.t_width > 0 && p.t_width <= 1e4, "--t-width", "must be in (0, 1e4]");
   }
   alpha0_ = p.alpha0_deg * kRadPerDegree;
   amplitude_ = p.amplitude_deg * kRadPerDegree;

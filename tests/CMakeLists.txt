@@ -104,5 +104,5 @@ if(LBSTALL_PYTHON3)
   add_test(NAME fuzz_flags COMMAND ${LBSTALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_flags.py
            $<TARGET_FILE:taylor_green> $<TARGET_FILE:cylinder> $<TARGET_FILE:static_airfoil>
            $<TARGET_FILE:case_a> $<TARGET_FILE:case_b>)
-  set_tests_properties(fuzz_flags PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+  set_tests_properties(fuzz_flags PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()

@@ -97,7 +97,7 @@ COMBINATIONS = {
         (["--tau", "0.5"], "--tau"),
         (["--t-end", "1e-9"], "--t-end"),  # shorter than one step
         (["--sample-every", "1"], "--sample-every"),  # longer than --t-end
-        (["--snapshot-every", "1"], "--snapshot-every"),  # longer than --t-end
+        (["--snapshot-every", "1"], None),  # longer than --t-end: first and last snapshot only
         (["--re", "1e308"], "--re"),
         (["--ma", "0.3"], "--ma"),
         (["--out", "x.xmf"], "--out"),
@@ -166,33 +166,10 @@ COMBINATIONS = {
     ],
 }
 
-# Holes in files another engineer is changing (cases/taylor_green.cpp, cases/pitch_study.cpp
-# and so case_a/case_b): reported as KNOWN, not failed. Whoever fixes one removes its line;
-# the test then checks it like any other case. A listed case that passes is reported, so
-# that the list can be emptied. Keys are the labels printed for failures.
-KNOWN_HOLES = {
-    # cases/taylor_green.cpp
-    "taylor_green --tau 1e308",  # accepted, the run diverges (exit 3): no upper bound on --tau
-    "taylor_green --tau 99999999999999999999",  # the same
-    "taylor_green --sample-every 1",  # longer than --t-end (0.05): accepted and clamped
-    "taylor_green --snapshot-every 1",  # the same
-    # --checkpoint is only checked when the first checkpoint is written: after the run file exists
-    "taylor_green --checkpoint-every 0.01 --checkpoint /nonexistent-dir/c.h5",
-    "taylor_green --checkpoint-every 0.01 --checkpoint .",
-    "taylor_green --out o.h5 --checkpoint o.xmf --checkpoint-every 0.01",  # the checkpoint is the sidecar
-    # cases/pitch_study.cpp (case_a, case_b)
-    "case_a --pitch-rate 1e308",  # accepted, the run diverges (exit 3): no bound on the pitch rate
-    "case_a --pitch-rate -1e308",
-    "case_a --pitch-rate 99999999999999999999",
-    "case_b --omega 1e308",  # accepted, the run diverges (exit 3): no bound on omega
-    "case_b --omega 99999999999999999999",
-    "case_a --checkpoint-every 0.01 --checkpoint /nonexistent-dir/c.h5",
-    "case_a --checkpoint-every 0.01 --checkpoint .",
-    "case_a --out o.h5 --checkpoint o.xmf --checkpoint-every 0.01",
-    "case_b --checkpoint-every 0.01 --checkpoint /nonexistent-dir/c.h5",
-    "case_b --checkpoint-every 0.01 --checkpoint .",
-    "case_b --out o.h5 --checkpoint o.xmf --checkpoint-every 0.01",
-}
+# Holes known and not yet fixed: reported as KNOWN, not failed (keys are the labels printed
+# for failures). Whoever fixes one removes its line; a listed case that passes is reported,
+# so that the list stays honest. Empty: every hole the fuzz found is fixed.
+KNOWN_HOLES = set()
 
 
 def parse_help(binary):
