@@ -13,7 +13,7 @@ change against the baseline, next to the paper's values.
 
 Usage:
     plot_study.py --baseline A.h5 --run bef=B.h5 --run lesp=C.h5 --out-prefix results/case_a
-                  [--paper "bef=4.5,lesp=5.0"] [--no-fields]
+                  [--paper "bef=4.5,lesp=5.0"] [--paper-end "bef=8.5"] [--no-fields]
 
 Exit status 2 on a missing or malformed file. Needs Debian's python3-h5py, python3-numpy
 and python3-matplotlib, hence /usr/bin/python3.
@@ -152,17 +152,19 @@ def figure_fields(run, prefix):
     return written
 
 
-def summary(base, runs, paper, out):
+def summary(base, runs, paper, paper_end, out):
     cl0, cm0 = np.nanmax(np.abs(base["cl"])), np.nanmax(np.abs(base["cm"]))
-    lines = ["| run | t* | alpha at t* [deg] | peak \\|cl\\| | change | peak \\|cm\\| | change | paper t* |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| run | t* | alpha at t* [deg] | t*_end | peak \\|cl\\| | change | peak \\|cm\\| | change | paper t* | paper t*_end |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         cl, cm = np.nanmax(np.abs(r["cl"])), np.nanmax(np.abs(r["cm"]))
         ts = "—" if math.isnan(r["t_trigger"]) else f"{r['t_trigger']:.3f}"
         at = "—" if math.isnan(r["alpha_trigger"]) else f"{r['alpha_trigger']:.2f}"
+        te = "—" if math.isnan(r["t_end_control"]) else f"{r['t_end_control']:.3f}"
         dcl = "—" if r is base else f"{100 * (cl / cl0 - 1):+.0f}%"
         dcm = "—" if r is base else f"{100 * (cm / cm0 - 1):+.0f}%"
-        lines.append(f"| {r['label']} | {ts} | {at} | {cl:.3f} | {dcl} | {cm:.3f} | {dcm} | {paper.get(r['label'], '—')} |")
+        lines.append(f"| {r['label']} | {ts} | {at} | {te} | {cl:.3f} | {dcl} | {cm:.3f} | {dcm} | "
+                     f"{paper.get(r['label'], '—')} | {paper_end.get(r['label'], '—')} |")
     # Peaks of the baseline's (filtered) sensors, whose order the paper reports.
     notes = []
     for key in ("lesp", "bef"):
@@ -181,6 +183,7 @@ def main():
     ap.add_argument("--run", action="append", default=[], help="LABEL=FILE of a controlled run (repeatable)")
     ap.add_argument("--out-prefix", required=True, help="path prefix of the outputs")
     ap.add_argument("--paper", default="", help="LABEL=VALUE pairs of the paper's trigger times, comma-separated")
+    ap.add_argument("--paper-end", default="", help="LABEL=VALUE pairs of the paper's t*_end, comma-separated")
     ap.add_argument("--no-fields", action="store_true", help="skip the vorticity figures")
     a = ap.parse_args()
     base = load("baseline", a.baseline)
@@ -191,6 +194,7 @@ def main():
         label, path = spec.split("=", 1)
         runs.append(load(label, path))
     paper = dict(kv.split("=", 1) for kv in a.paper.split(",") if "=" in kv)
+    paper_end = dict(kv.split("=", 1) for kv in a.paper_end.split(",") if "=" in kv)
     palette = ["k", "tab:red", "tab:blue", "tab:green", "tab:purple"]
     colors = {r["label"]: palette[i % len(palette)] for i, r in enumerate(runs)}
     p = a.out_prefix
@@ -198,7 +202,7 @@ def main():
     figure_sensors(base, runs, colors, p + "_sensors.png")
     figure_loads(runs, colors, p + "_loads.png")
     fields = [] if a.no_fields else sum((figure_fields(r, p) for r in runs), [])
-    text = summary(base, runs, paper, p + "_summary.md")
+    text = summary(base, runs, paper, paper_end, p + "_summary.md")
     print(text)
     print(f"wrote {p}_kinematics.png, {p}_sensors.png, {p}_loads.png, {p}_summary.md and {len(fields)} field figures")
 

@@ -1,18 +1,30 @@
 #!/usr/bin/env bash
 # The main job: Case A of the study at its default preset, baseline and both controlled
 # runs (BEF and LESP), then the paper's figures and a summary table (postproc/plot_study.py).
-# On a 2-core machine the three runs take about 3 minutes.
-# usage: main_job.sh BUILD_DIR RESULTS_DIR [extra case_a flags, e.g. --preset quick]
+# On a 2-core machine the three runs take about 3 minutes. With --case b (or --case both)
+# Case B's three runs instead (or as well), with its figures at the paper's t = 6 and 7.8.
+# usage: main_job.sh BUILD_DIR RESULTS_DIR [--case a|b|both] [extra case flags, e.g. --preset quick]
 set -euo pipefail
 build=$1; out=$2; shift 2
+cases=a
+if [ "${1:-}" = "--case" ]; then
+  cases=${2:?--case needs a, b or both}; shift 2
+fi
+case "$cases" in a) list="a" ;; b) list="b" ;; both) list="a b" ;; *) echo "main_job.sh: --case must be a, b or both" >&2; exit 2 ;; esac
 mkdir -p "$out"
 py=/usr/bin/python3; [ -x "$py" ] || py=python3
-# The paper's Case A angles for the vorticity figures (and every trigger instant).
-angles=10,12,15,16.8,17.5,18.9,21,22.5
-for mode in none bef lesp; do
-  echo "== case_a --control $mode $*"
-  "$build/cases/case_a" --control "$mode" --snapshot-alphas "$angles" --out "$out/case_a_$mode.h5" "$@"
+for c in $list; do
+  if [ "$c" = a ]; then
+    # The paper's Case A angles for the vorticity figures (and every trigger instant).
+    snap=(--snapshot-alphas 10,12,15,16.8,17.5,18.9,21,22.5); paper="bef=4.5,lesp=5.0"; paper_end=""
+  else
+    snap=(--snapshot-times 6,7.8); paper="bef=5"; paper_end="bef=8.5"
+  fi
+  for mode in none bef lesp; do
+    echo "== case_$c --control $mode $*"
+    "$build/cases/case_$c" --control "$mode" "${snap[@]}" --out "$out/case_${c}_$mode.h5" "$@"
+  done
+  "$py" postproc/plot_study.py --baseline "$out/case_${c}_none.h5" --run bef="$out/case_${c}_bef.h5" \
+    --run lesp="$out/case_${c}_lesp.h5" --out-prefix "$out/case_$c" --paper "$paper" --paper-end "$paper_end"
+  echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, case_${c}_summary.md)"
 done
-"$py" postproc/plot_study.py --baseline "$out/case_a_none.h5" --run bef="$out/case_a_bef.h5" \
-  --run lesp="$out/case_a_lesp.h5" --out-prefix "$out/case_a" --paper "bef=4.5,lesp=5.0"
-echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, case_a_summary.md)"
