@@ -397,6 +397,35 @@ class SnapshotWriter {
   int count_ = 0;
 };
 
+// The divergence check of a body-flow case at an output sample (DESIGN.md §5): if a cell
+// of any level is unstable or the loads are not finite, says so on stderr (the time, the
+// level and the place in units of `length` from the body's pivot), records /divergence in
+// the run file and returns true; the caller then writes its last snapshot and exits 3.
+template <typename T>
+bool report_divergence(io::H5File& file, const char* program, const BodyFlow<T>& flow, double t, double length,
+                       double u_ref, bool loads_finite) {
+  const auto bad = flow.check_stability();
+  if (!bad.cell.found && loads_finite) return false;
+  const geometry::Vec2 c = flow.body().pose().pivot;
+  const double x = (bad.x - c[0]) / length, y = (bad.y - c[1]) / length;
+  if (bad.cell.found)
+    std::fprintf(stderr,
+                 "%s: diverged at t = %.6g: %s on level %d at x = %+.4f, y = %+.4f from the pivot (rho %.4g, |u|/U "
+                 "%.4g); file kept up to here, with a last snapshot\n",
+                 program, t, bad.cell.what, bad.level, x, y, bad.cell.rho, bad.cell.speed / u_ref);
+  else
+    std::fprintf(stderr, "%s: diverged (the loads are not finite) at t = %.6g; file kept up to here, with a last snapshot\n",
+                 program, t);
+  file.set_attribute("/divergence", "t", t);
+  file.set_attribute("/divergence", "what", std::string(bad.cell.found ? bad.cell.what : "loads not finite"));
+  if (bad.cell.found) {
+    file.set_attribute("/divergence", "level", static_cast<std::int64_t>(bad.level));
+    file.set_attribute("/divergence", "x", x);
+    file.set_attribute("/divergence", "y", y);
+  }
+  return true;
+}
+
 // Builds the flow of a case, or exits 2 naming `fit_flag` when the body does not fit or the
 // grid's own layout checks refuse the levels, and `resolution_flag` when it cuts no link or
 // the grid does not fit in memory.

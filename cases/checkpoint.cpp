@@ -177,6 +177,17 @@ std::vector<unsigned char> Checkpointer::read_restart(const cli::Parser& cli) co
   }
 }
 
+void restore(const std::vector<unsigned char>& image, const cli::Parser& cli,
+             const std::function<void(io::StateReader&)>& load, const std::string& hint) {
+  try {
+    io::StateReader in(image);
+    load(in);
+    in.finish();
+  } catch (const io::StateError& e) {
+    cli.fail("--restart", e.what() + hint);
+  }
+}
+
 void catch_stop_signals() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);

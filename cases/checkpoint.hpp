@@ -68,6 +68,13 @@ class Checkpointer {
   long every_, stop_step_;
 };
 
+// Loads a state image (from Checkpointer::read_restart, called before the run file is
+// reopened, so that a bad checkpoint leaves it untouched) with `load`, which reads what
+// the case's checkpoints write; an image of another layout exits 2 naming --restart, with
+// `hint` (what may have changed) appended.
+void restore(const std::vector<unsigned char>& image, const cli::Parser& cli,
+             const std::function<void(io::StateReader&)>& load, const std::string& hint = "");
+
 // SIGINT and SIGTERM set a flag (the first one: a second one kills as usual) that
 // Checkpointer::due() reads; 0 until one arrives.
 void catch_stop_signals();

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <string>
 
@@ -27,6 +28,7 @@
 #endif
 
 #include "cases/body_flow.hpp"
+#include "cases/checkpoint.hpp"
 #include "cases/cli.hpp"
 #include "cases/run_support.hpp"
 
@@ -56,6 +58,7 @@ struct Options {
   std::string out = "cylinder.h5";
   int threads = 0;
   bool quiet = false;
+  run::CheckpointOptions checkpoint;
 };
 
 template <typename T>
@@ -76,19 +79,46 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     // main() do not foresee is still a flag error, not an abort.
     cli.fail("--levels", std::string("the refined levels do not fit the domain (") + e.what() + ")");
   }
-  auto file = run::open_output(cli, o.out);
-  run::write_parameters(*file, cli, "cylinder");
   const bool channel = o.setup == "channel";
   const double D = o.cells_per_diameter, U = o.u_lattice, q = 0.5 * U * U * D;  // rho = 1
+  const int per = flow->fine_steps_per_advance();
+  const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
+  const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
+  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
+  const std::string config = run::configuration(cli);
+  run::Checkpointer checkpoints(o.checkpoint, "cylinder", config, coarse_steps(o.checkpoint.every),
+                                coarse_steps(o.checkpoint.stop_at));
+  const std::vector<unsigned char> image =
+      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
+  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
+  // What a checkpoint holds: the flow and the loop's position (the run file holds only
+  // time series until the end).
+  long k0 = 0;
+  std::uint64_t samples = 0;
+  auto save = [&](io::StateWriter& w, long k) {
+    w.section("cylinder");
+    flow->save_state(w);
+    w.put(std::int64_t(k));
+    w.put(samples);
+  };
+  if (o.checkpoint.restarting()) {
+    run::restore(image, cli, [&](io::StateReader& in) {
+      in.section("cylinder");
+      flow->load_state(in);
+      k0 = static_cast<long>(in.get<std::int64_t>());
+      in.get(samples);
+    });
+    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
+    run::resume_run_file(cli, *file, config, samples, 0);
+  }
+  run::write_parameters(*file, cli, "cylinder");
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
   const boundary::Surface surface = boundary::circle_surface(geometry::Circle{0.5}, o.surface_points);
   file->create_group("/surface");
-  const int per = flow->fine_steps_per_advance();
-  const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
-  const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet);
-  for (long k = 1; k <= total; ++k) {
+  run::catch_stop_signals();
+  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+  for (long k = k0 + 1; k <= total; ++k) {
     // Smooth start of the inflow, sin^2 over --ramp: an impulsive start rings the channel
     // with acoustic waves that its reflecting ends keep for tens of D/U.
     const double tr = flow->fine_steps() / steps_per_t / o.ramp;
@@ -124,8 +154,12 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       const double dp = d2q9::cs2 * (surface_rho(dp_front, -1) - surface_rho(dp_back, 1)) / (U * U);
       file->append("/timeseries/dp", dp);
     }
-    if (!std::isfinite(cd) || !std::isfinite(cl)) {
-      std::fprintf(stderr, "cylinder: diverged (NaN force) at t = %.4g; file kept up to here\n", t);
+    ++samples;
+    if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl))) {
+      // The last state for inspection: every level, solid cells masked, lengths in D.
+      const std::vector<double> fluid = flow->wall().fluid_mask();
+      const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
+      io::write_xdmf(std::filesystem::path(o.out).replace_extension(".xmf").string(), o.out, grids);
       file->flush();
       return 3;
     }
@@ -133,8 +167,13 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     std::snprintf(note, sizeof note, "cd %.4f cl %+.4f", cd, cl);
     progress.update(k * per, t, o.t_end, note);
     file->flush();
+    if (checkpoints.due(k) && k < total) {
+      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
+      if (checkpoints.stop(k)) return checkpoints.stopped(t);
+    }
   }
   progress.finish(o.t_end);
+  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 
@@ -176,6 +215,7 @@ int main(int argc, char** argv) {
   cli.option("out", o.out, "output HDF5 file");
   cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", o.quiet, "no progress line");
+  o.checkpoint.add_flags(cli, "D/U");
   cli.parse(argc, argv);
 
   const bool channel = o.setup == "channel";
@@ -230,6 +270,7 @@ int main(int argc, char** argv) {
   if (channel && !(o.ramp < o.t_end)) cli.fail("--ramp", "must be shorter than the run (--t-end)");
   if (o.surface_points < 16 || o.surface_points > 100000) cli.fail("--surface-points", "must be in [16, 100000]");
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
+  o.checkpoint.check(cli, o.t_end, o.out);
 #ifdef _OPENMP
   if (o.threads > 0) omp_set_num_threads(o.threads);
 #endif
@@ -357,6 +398,8 @@ int main(int argc, char** argv) {
     };
   }
   const double dp_front = cx - 0.5 * D, dp_back = cx + 0.5 * D;
-  return o.real == "float" ? run<float>(o, cli, s, steps_per_t, dp_front, dp_back, cy)
-                           : run<double>(o, cli, s, steps_per_t, dp_front, dp_back, cy);
+  return run::guarded("cylinder", [&] {
+    return o.real == "float" ? run<float>(o, cli, s, steps_per_t, dp_front, dp_back, cy)
+                             : run<double>(o, cli, s, steps_per_t, dp_front, dp_back, cy);
+  });
 }

@@ -101,12 +101,16 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   double lesp_f = 0, bef_f = 0, t_last = 0;
   std::uint64_t samples = 0;
   std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
-  std::vector<unsigned char> image;
-  io::StateReader in(nullptr, 0);
+  // A restarted run reopens its file (changed only once the checkpoint is loaded and
+  // checked against it).
+  const std::vector<unsigned char> image =
+      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
+  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
+  const boundary::Surface surface =
+      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
+  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, rest.pivot);
   if (o.checkpoint.restarting()) {
-    image = checkpoints.read_restart(cli);
-    in = io::StateReader(image);
-    try {
+    run::restore(image, cli, [&](io::StateReader& in) {
       in.section("pitch study");
       flow->load_state(in);
       controller.load_state(in);
@@ -118,12 +122,11 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
       in.get(samples);
       in.get_exact(alpha_taken, alpha_taken.size(), "the --snapshot-alphas marks");
       in.get_exact(time_taken, time_taken.size(), "the --snapshot-times marks");
-    } catch (const io::StateError& e) {
-      cli.fail("--restart", std::string(e.what()) + " (a checkpoint of another grid: Case A/B size the finest level for the angles up to --t-end, so restart with the original --t-end)");
-    }
+      snapshots.load_state(in);
+    }, " (Case A/B size the finest level for the angles up to --t-end: restart with the original --t-end)");
     if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
+    run::resume_run_file(cli, *file, config, samples, snapshots.count());
   }
-  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
   run::write_parameters(*file, cli, program);
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
@@ -132,18 +135,6 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   file->set_attribute("/", "domain_used", spec.domain);
   file->set_attribute("/", "sample_interval_used", sample * per / steps_per_t);
   file->create_group("/events");
-  const boundary::Surface surface =
-      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, rest.pivot);
-  if (o.checkpoint.restarting()) {
-    try {
-      snapshots.load_state(in);
-      in.finish();
-    } catch (const io::StateError& e) {
-      cli.fail("--restart", e.what());
-    }
-    run::resume_run_file(cli, *file, config, samples, snapshots.count());
-  }
   const double deg = 180 / 3.14159265358979323846;
   auto write_events = [&] {
     const control::ControlEvent e = controller.first_event();
@@ -225,24 +216,8 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
       file->append("/timeseries/control_state", static_cast<double>(controller.state()));
       ++samples;
       // The divergence check (every level's cells, once per output sample: a few % of a
-      // run) and the loads' own NaN.
-      const auto bad = flow->check_stability();
-      if (bad.cell.found || !std::isfinite(cd + cl + cm + lesp + bef)) {
-        const geometry::Vec2 c = flow->body().pose().pivot;
-        if (bad.cell.found)
-          std::fprintf(stderr,
-                       "%s: diverged at t = %.6g, alpha = %.3f deg: %s on level %d at x/c = %+.4f, y/c = %+.4f from "
-                       "the pivot (rho %.4g, |u|/U %.4g); file kept up to here, with a last snapshot\n",
-                       program, t, cmd.alpha * deg, bad.cell.what, bad.level, (bad.x - c[0]) / N, (bad.y - c[1]) / N,
-                       bad.cell.rho, bad.cell.speed / U);
-        else
-          std::fprintf(stderr, "%s: diverged (NaN in the loads or sensors) at t = %.6g, alpha = %.3f deg; file kept up to here, with a last snapshot\n",
-                       program, t, cmd.alpha * deg);
-        file->set_attribute("/divergence", "t", t);
-        file->set_attribute("/divergence", "level", static_cast<std::int64_t>(bad.level));
-        file->set_attribute("/divergence", "x", (bad.x - c[0]) / N);
-        file->set_attribute("/divergence", "y", (bad.y - c[1]) / N);
-        file->set_attribute("/divergence", "what", std::string(bad.cell.found ? bad.cell.what : "not a number in the loads"));
+      // run) and the loads' and sensors' own NaN.
+      if (bodyflow::report_divergence(*file, program, *flow, t, N, U, std::isfinite(cd + cl + cm + lesp + bef))) {
         snapshots.write(*flow, surface, sv, t);
         return 3;
       }

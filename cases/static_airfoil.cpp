@@ -17,6 +17,7 @@
 #endif
 
 #include "cases/body_flow.hpp"
+#include "cases/checkpoint.hpp"
 #include "cases/cli.hpp"
 #include "cases/run_support.hpp"
 #include "lbm/io/snapshot.hpp"
@@ -42,28 +43,57 @@ struct Options {
   std::string out = "static_airfoil.h5";
   int threads = 0;
   bool quiet = false;
+  run::CheckpointOptions checkpoint;
 };
 
 template <typename T>
 int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t) {
   auto flow = bodyflow::make_flow<T>(cli, setup, "--pad", "--cells-per-chord");
-  auto file = run::open_output(cli, o.out);
-  run::write_parameters(*file, cli, "static_airfoil");
-  file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
-  file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
   const double N = o.cells_per_chord, U = o.ma * std::sqrt(d2q9::cs2), q = 0.5 * U * U * N;
-  const boundary::Surface surface =
-      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, flow->body().pose().pivot);
-  auto snapshot = [&](double t) { snapshots.write(*flow, surface, flow->measure(surface, U, N), t); };
-
   const int per = flow->fine_steps_per_advance();
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
+  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
+  const std::string config = run::configuration(cli);
+  run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, coarse_steps(o.checkpoint.every),
+                                coarse_steps(o.checkpoint.stop_at));
+  const std::vector<unsigned char> image =
+      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
+  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
+  const boundary::Surface surface =
+      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
+  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, flow->body().pose().pivot);
+  auto snapshot = [&](double t) { snapshots.write(*flow, surface, flow->measure(surface, U, N), t); };
+  // What a checkpoint holds: the flow, the loop's position, what the run file holds.
+  long k0 = 0;
+  std::uint64_t samples = 0;
+  auto save = [&](io::StateWriter& w, long k) {
+    w.section("static_airfoil");
+    flow->save_state(w);
+    w.put(std::int64_t(k));
+    w.put(samples);
+    snapshots.save_state(w);
+  };
+  if (o.checkpoint.restarting()) {
+    run::restore(image, cli, [&](io::StateReader& in) {
+      in.section("static_airfoil");
+      flow->load_state(in);
+      k0 = static_cast<long>(in.get<std::int64_t>());
+      in.get(samples);
+      snapshots.load_state(in);
+    });
+    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
+    run::resume_run_file(cli, *file, config, samples, snapshots.count());
+  }
+  run::write_parameters(*file, cli, "static_airfoil");
+  file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
+  file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
+
   const double a = o.alpha * std::numbers::pi / 180;
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet);
-  for (long k = 1; k <= total; ++k) {
+  run::catch_stop_signals();
+  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+  for (long k = k0 + 1; k <= total; ++k) {
     flow->advance();
     const double t = flow->fine_steps() / steps_per_t;
     if (k % sample == 0 || k == total) {
@@ -87,8 +117,8 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       file->append("/timeseries/cd_surface", F.fx / q);
       file->append("/timeseries/cl_surface", F.fy / q);
       file->append("/timeseries/cm_surface", -F.mz / (q * N));
-      if (!std::isfinite(cd + cl + cm)) {
-        std::fprintf(stderr, "static_airfoil: diverged (NaN force) at t = %.4g; file kept up to here\n", t);
+      ++samples;
+      if (bodyflow::report_divergence(*file, "static_airfoil", *flow, t, N, U, std::isfinite(cd + cl + cm))) {
         snapshot(t);
         return 3;
       }
@@ -98,8 +128,15 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       file->flush();
     }
     if ((snap && k % snap == 0) || k == total) snapshot(t);
+    if (checkpoints.due(k) && k < total) {
+      file->flush();
+      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
+      if (checkpoints.stop(k)) return checkpoints.stopped(t);
+    }
   }
   progress.finish(o.t_end);
+  file->flush();
+  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 
@@ -132,6 +169,7 @@ int main(int argc, char** argv) {
   cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
   cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", o.quiet, "no progress line");
+  o.checkpoint.add_flags(cli, "c/U");
   cli.parse(argc, argv);
 
   if (!(std::abs(o.alpha) < 90)) cli.fail("--alpha", "must be in (-90, 90) degrees");
@@ -153,6 +191,7 @@ int main(int argc, char** argv) {
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
   if (o.threads < 0) cli.fail("--threads", "must be >= 0");
+  o.checkpoint.check(cli, o.t_end, o.out);
 #ifdef _OPENMP
   if (o.threads > 0) omp_set_num_threads(o.threads);
 #endif
@@ -176,5 +215,7 @@ int main(int argc, char** argv) {
     cli.fail_from(e, "--levels");
   }
   const double steps_per_t = o.cells_per_chord / bodyflow::lattice_velocity(spec);
-  return o.real == "float" ? run<float>(o, cli, s, steps_per_t) : run<double>(o, cli, s, steps_per_t);
+  return run::guarded("static_airfoil", [&] {
+    return o.real == "float" ? run<float>(o, cli, s, steps_per_t) : run<double>(o, cli, s, steps_per_t);
+  });
 }

@@ -79,9 +79,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
   };
   std::unique_ptr<io::H5File> file;
   if (o.checkpoint.restarting()) {
-    const std::vector<unsigned char> image = checkpoints.read_restart(cli);
-    try {
-      io::StateReader in(image);
+    run::restore(checkpoints.read_restart(cli), cli, [&](io::StateReader& in) {
       in.section("taylor_green");
       b.load_state(in);
       first = static_cast<long>(in.get<std::int64_t>()) + 1;
@@ -90,10 +88,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
       in.get(samples);
       in.get(last);
       grids = io::load_xdmf_grids(in);
-      in.finish();
-    } catch (const io::StateError& e) {
-      cli.fail("--restart", e.what());
-    }
+    });
     if (first > total + 1) cli.fail("--t-end", "the checkpoint is past it");
     file = run::open_output(cli, o.out, true);
     run::resume_run_file(cli, *file, config, samples, snapshots);

@@ -94,7 +94,8 @@ add_test(NAME case_a_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inp
 set_tests_properties(case_a_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 # Long runs survive (issue 7): restart bitwise, SIGKILL/SIGTERM, damaged checkpoints, divergence.
 add_test(NAME restart_and_crash_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.sh
-         $<TARGET_FILE:taylor_green> $<TARGET_FILE:case_a> ${PROJECT_SOURCE_DIR}/postproc)
+         $<TARGET_FILE:taylor_green> $<TARGET_FILE:case_a> $<TARGET_FILE:cylinder> $<TARGET_FILE:static_airfoil>
+         ${PROJECT_SOURCE_DIR}/postproc)
 set_tests_properties(restart_and_crash_safety PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
 # Every flag of every case binary driven with malformed values, unknown and repeated flags
 # and conflicting combinations: exit 0 or 2 with one line naming a flag, never a crash or hang.

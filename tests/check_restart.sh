@@ -2,9 +2,9 @@
 # Long runs survive (issue 7): checkpoint/restart is bitwise, a killed run's file stays
 # readable, SIGTERM checkpoints and stops, damaged or foreign checkpoints are refused, and
 # a diverging run stops with a message and a valid file.
-# usage: check_restart.sh TAYLOR_GREEN CASE_A POSTPROC_DIR
+# usage: check_restart.sh TAYLOR_GREEN CASE_A CYLINDER STATIC_AIRFOIL POSTPROC_DIR
 set -u
-tg=$1; ca=$2; post=$3
+tg=$1; ca=$2; cy=$3; sa=$4; post=$5
 py=/usr/bin/python3; [ -x "$py" ] || py=python3
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 cd "$dir"
@@ -45,6 +45,15 @@ TG="--n 96 --t-end 0.4 --snapshot-every 0.1 --quiet --threads 1"
 grep -q "continue with the same flags and --restart" stop.txt || fail "no continue message: $(cat stop.txt)"
 "$tg" $TG --out part.h5 --restart part.checkpoint.h5 || fail "taylor_green restart"
 same full.h5 part.h5 || fail "taylor_green restart not bitwise"
+
+# The other body cases likewise: an oscillating cylinder (moving walls, refill, the
+# impulse spreader's memory) and a static airfoil on two levels with snapshots.
+CY="--setup unconfined --motion oscillating --cells-per-diameter 16 --domain-x 12 --domain-y 8 --center-x 5 --levels 2 --re 100 --t-end 1.5 --quiet --threads 1"
+"$cy" $CY --out cy_full.h5 && "$cy" $CY --out cy_part.h5 --stop-at 0.6 2>/dev/null \
+  && "$cy" $CY --out cy_part.h5 --restart cy_part.checkpoint.h5 && same cy_full.h5 cy_part.h5 || fail "cylinder restart"
+SA="--cells-per-chord 32 --levels 2 --domain 6 --sponge 1 --alpha 8 --t-end 1 --snapshot-every 0.5 --quiet --threads 1"
+"$sa" $SA --out sa_full.h5 && "$sa" $SA --out sa_part.h5 --stop-at 0.4 2>/dev/null \
+  && "$sa" $SA --out sa_part.h5 --restart sa_part.checkpoint.h5 && same sa_full.h5 sa_part.h5 || fail "static_airfoil restart"
 
 # 2. Killed with SIGKILL in the middle of its output (a long run writing samples every 64
 # steps): the file opens in h5py and the postproc script, and a restart from the last
