@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <numbers>
 
@@ -27,6 +28,64 @@ void fill_arc(std::vector<SurfacePoint>& pts, Position&& position) {
     }
     pts[k].arc = pts[k - 1].arc + len;
   }
+}
+
+// C2 smooth step: 0 for x <= 0, 1 for x >= 1, 6x^5 - 15x^4 + 10x^3 between (zero first and
+// second derivatives at both ends).
+double smooth_step(double x) {
+  if (x <= 0) return 0;
+  if (x >= 1) return 1;
+  return x * x * x * (x * (6 * x - 15) + 10);
+}
+
+// Radial weight of a cell at distance r from the sample point, for a fit of radius R: the
+// Gaussian of width R/2 the fit has always used, times a smooth cutoff over the last half
+// cell, so that a cell crossing the fit radius enters or leaves with zero weight (the plain
+// Gaussian still had exp(-4) = 1.8% of the centre's weight there, a step at every crossing).
+double radial_weight(double r2, double R) {
+  if (r2 >= R * R) return 0;
+  const double r = std::sqrt(r2), h = 0.5 * R;
+  return std::exp(-r2 / (h * h)) * smooth_step((R - r) / 0.5);
+}
+
+// Signed distance (cells) from p to the wall polyline through `pts` (ordered along the
+// wall; `normal` orients it: positive on the fluid side). The closest point of a segment
+// interior takes the segment's normal for the sign, a vertex the mean of its two
+// segments'. Continuous in p and in the wall's pose; a single point gives the distance
+// along `normal`'s half plane.
+double signed_wall_distance(const std::vector<geometry::Vec2>& pts, const geometry::Vec2& normal,
+                            const geometry::Vec2& p) {
+  if (pts.size() < 2) {
+    const double dx = p[0] - pts[0][0], dy = p[1] - pts[0][1];
+    return dx * normal[0] + dy * normal[1];
+  }
+  double best = INFINITY, sign = 1;
+  const std::size_t n = pts.size();
+  auto seg_normal = [&](std::size_t k) {  // of segment k -> k + 1, on the side of `normal`
+    const double ex = pts[k + 1][0] - pts[k][0], ey = pts[k + 1][1] - pts[k][1], e = std::hypot(ex, ey);
+    geometry::Vec2 m{ey / e, -ex / e};
+    if (m[0] * normal[0] + m[1] * normal[1] < 0) m = {-m[0], -m[1]};
+    return m;
+  };
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double ex = pts[k + 1][0] - pts[k][0], ey = pts[k + 1][1] - pts[k][1];
+    const double e2 = ex * ex + ey * ey;
+    const double dx = p[0] - pts[k][0], dy = p[1] - pts[k][1];
+    const double u = std::clamp((dx * ex + dy * ey) / e2, 0.0, 1.0);
+    const double rx = dx - u * ex, ry = dy - u * ey, d = std::hypot(rx, ry);
+    if (d >= best) continue;
+    best = d;
+    geometry::Vec2 m = seg_normal(k);
+    if (u == 0 && k > 0) {
+      const geometry::Vec2 a = seg_normal(k - 1);
+      m = {m[0] + a[0], m[1] + a[1]};
+    } else if (u == 1 && k + 2 < n) {
+      const geometry::Vec2 a = seg_normal(k + 1);
+      m = {m[0] + a[0], m[1] + a[1]};
+    }
+    sign = rx * m[0] + ry * m[1] < 0 ? -1 : 1;
+  }
+  return sign * best;
 }
 
 }  // namespace
@@ -76,81 +135,130 @@ WallState reconstruct_wall(const Block<T>& b, const WallBoundary<T>& wall, const
   WallState w;
   w.x = xw[0];
   w.y = xw[1];
-  const double R = kFitRadius, h = 0.5 * R;
+  const double R = kFitRadius, Rp = kPressureFitRadius, Rmax = std::max(R, Rp);
+  // Local frame: tau along the wall, nu = (x - x_w).n into the fluid; lengths per R.
+  const geometry::Vec2 t{-n[1], n[0]};
+  // The wall near x_w as a polyline (x_w and the further wall points, in order along t):
+  // what the cells' wall distances are measured to.
+  std::vector<std::pair<double, geometry::Vec2>> order;
+  order.reserve(more_wall.size() + 1);
+  order.push_back({0.0, xw});
+  for (const WallPoint& wp : more_wall)
+    order.push_back({(wp.x[0] - xw[0]) * t[0] + (wp.x[1] - xw[1]) * t[1], wp.x});
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& c) { return a.first < c.first; });
+  std::vector<geometry::Vec2> line(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) line[k] = order[k].second;
   struct Node {
-    double dx, dy, weight, ux, uy, p;
+    double tau, nu, wu, wp, ux, uy, p;  // wu, wp: weights in the velocity and pressure fits
   };
   std::vector<Node> nodes;
-  nodes.reserve(48);
-  const int x0 = static_cast<int>(std::floor(xw[0] - R)), x1 = static_cast<int>(std::ceil(xw[0] + R));
-  const int y0 = static_cast<int>(std::floor(xw[1] - R)), y1 = static_cast<int>(std::ceil(xw[1] + R));
+  nodes.reserve(96);
+  const int x0 = static_cast<int>(std::floor(xw[0] - Rmax)), x1 = static_cast<int>(std::ceil(xw[0] + Rmax));
+  const int y0 = static_cast<int>(std::floor(xw[1] - Rmax)), y1 = static_cast<int>(std::ceil(xw[1] + Rmax));
+  double wu_sum = 0, wp_sum = 0;
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       if (!wall.fluid(x, y)) continue;
       const double dx = x - xw[0], dy = y - xw[1], r2 = dx * dx + dy * dy;
-      // The fluid side only: across a thin part of the body (the trailing edge) lies
-      // another boundary layer.
-      if (r2 > R * R || dx * n[0] + dy * n[1] < -0.25) continue;
+      const double wru = radial_weight(r2, R), wrp = radial_weight(r2, Rp);
+      if (wru <= 0 && wrp <= 0) continue;
+      // Weights vanish smoothly as the cell nears the wall (see the header): a cell that
+      // turns fluid or solid does so with zero weight, and so does a cell across a thin
+      // part of the body (the trailing edge), whose signed distance to this side is < 0.
+      const double d = signed_wall_distance(line, n, {double(x), double(y)});
+      const double wu = wru * smooth_step((d - kVelocityRamp[0]) / (kVelocityRamp[1] - kVelocityRamp[0]));
+      const double wp = wrp * smooth_step((d - kPressureRamp[0]) / (kPressureRamp[1] - kPressureRamp[0]));
+      if (wu <= 0 && wp <= 0) continue;
       T g[d2q9::Q];
       b.load(x, y, g);
       const auto m = cell_moments(g);
       const double rho = 1 + double(m.drho);
-      nodes.push_back({dx / R, dy / R, std::exp(-r2 / (h * h)), m.jx / rho, m.jy / rho, rho * d2q9::cs2});
+      nodes.push_back({(dx * t[0] + dy * t[1]) / R, (dx * n[0] + dy * n[1]) / R, wu, wp, m.jx / rho, m.jy / rho,
+                       rho * d2q9::cs2});
+      wu_sum += wu;
+      wp_sum += wp;
     }
   const int m_fluid = static_cast<int>(nodes.size());
-  // Further no-slip points of the wall nearby pin the fit's variation along the wall.
+  // Further no-slip points of the wall nearby pin the fit's variation along the wall (their
+  // weights depend only on the body-fixed spacing, not on the pose).
   for (const WallPoint& wp : more_wall) {
     const double dx = wp.x[0] - xw[0], dy = wp.x[1] - xw[1], r2 = dx * dx + dy * dy;
-    if (r2 > R * R || r2 < 1e-12) continue;
-    nodes.push_back({dx / R, dy / R, std::exp(-r2 / (h * h)), wp.u[0], wp.u[1], NAN});
+    const double wr = radial_weight(r2, R);
+    if (wr <= 0 || r2 < 1e-12) continue;
+    nodes.push_back({(dx * t[0] + dy * t[1]) / R, (dx * n[0] + dy * n[1]) / R, wr, 0, wp.u[0], wp.u[1], NAN});
   }
   const int m = static_cast<int>(nodes.size());
   w.nodes = m_fluid;
-  if (m_fluid < 3) {
+  // Too little fluid weight near the point (a sliver of fluid at the trailing edge): no state.
+  if (m_fluid < 3 || wu_sum < 1e-3 || wp_sum < 1e-3) {
     w.nodes = 0;
     return w;
   }
-  // Quadratic fits where the cells allow (6 pressure unknowns), else linear.
-  const bool quadratic = m_fluid >= 10;
-  const int ku = quadratic ? 5 : 2, kp = ku + 1;
-  Eigen::MatrixXd A(m, ku), P(m_fluid, kp);
-  Eigen::VectorXd bu(m), bv(m), bp(m_fluid), sw(m);
+  // Velocity: u - u_w(x_w) = c . [tau, nu, tau^2, tau nu, nu^2] (no constant: no slip).
+  // Pressure: p = p_w + c . [tau, nu, tau^2, tau nu]: at most linear across the wall. (A
+  // nu^2 term extrapolated a noisy curvature to the wall from cells a few cells out: the
+  // leading-edge Cp overshot to 1.2-1.5 in the pitching run and LESP jumped more.)
+  // Both always quadratic along the wall: a ridge row per quadratic coefficient (kRidge
+  // times the total weight) keeps them determined, however little weight the cells carry,
+  // with no switch of model as cells come and go. The ridge pulls the quadratic
+  // coefficients to zero, so a field linear near the wall is still fitted exactly.
+  constexpr int ku = 5, kp = 5, qu = 3, qp = 2;  // unknowns, and how many are quadratic
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m + qu, ku), P = Eigen::MatrixXd::Zero(m_fluid + qp, kp);
+  Eigen::VectorXd bu = Eigen::VectorXd::Zero(m + qu), bv = Eigen::VectorXd::Zero(m + qu),
+                  bp = Eigen::VectorXd::Zero(m_fluid + qp);
   for (int k = 0; k < m; ++k) {
     const Node& c = nodes[k];
-    sw(k) = std::sqrt(c.weight);
-    const double row[5] = {c.dx, c.dy, c.dx * c.dx, c.dx * c.dy, c.dy * c.dy};
-    for (int j = 0; j < ku; ++j) A(k, j) = sw(k) * row[j];
-    bu(k) = sw(k) * (c.ux - uw[0]);
-    bv(k) = sw(k) * (c.uy - uw[1]);
+    const double su = std::sqrt(c.wu);
+    const double row[5] = {c.tau, c.nu, c.tau * c.tau, c.tau * c.nu, c.nu * c.nu};
+    for (int j = 0; j < ku; ++j) A(k, j) = su * row[j];
+    bu(k) = su * (c.ux - uw[0]);
+    bv(k) = su * (c.uy - uw[1]);
     if (k >= m_fluid) continue;  // wall points constrain the velocity only
-    P(k, 0) = sw(k);
-    for (int j = 0; j < ku; ++j) P(k, j + 1) = sw(k) * row[j];
-    bp(k) = sw(k) * c.p;
+    const double sp = std::sqrt(c.wp);
+    const double prow[5] = {1, c.tau, c.nu, c.tau * c.tau, c.tau * c.nu};
+    for (int j = 0; j < kp; ++j) P(k, j) = sp * prow[j];
+    bp(k) = sp * c.p;
   }
+  const double lu = std::sqrt(kRidge * wu_sum), lp = std::sqrt(kRidge * wp_sum);
+  for (int j = 0; j < qu; ++j) A(m + j, ku - qu + j) = lu;
+  for (int j = 0; j < qp; ++j) P(m_fluid + j, kp - qp + j) = lp;
   const auto qa = A.colPivHouseholderQr();
-  const auto qp = P.colPivHouseholderQr();
+  const auto qpr = P.colPivHouseholderQr();
   // Cells in a degenerate arrangement (collinear, say) determine no gradient: report none.
-  if (qa.rank() < ku || qp.rank() < kp) {
+  if (qa.rank() < ku || qpr.rank() < kp) {
     w.nodes = 0;
     return w;
   }
   const Eigen::VectorXd cu = qa.solve(bu), cv = qa.solve(bv);
-  const Eigen::VectorXd cp = qp.solve(bp);
-  // Coefficients are per (R cells)^k; back to per cell.
-  w.grad_u[0][0] = cu(0) / R;
-  w.grad_u[0][1] = cu(1) / R;
-  w.grad_u[1][0] = cv(0) / R;
-  w.grad_u[1][1] = cv(1) / R;
+  const Eigen::VectorXd cp = qpr.solve(bp);
+  // Local derivatives to the lab: d/dx_b = t_b d/dtau + n_b d/dnu; coefficients are per
+  // (R cells)^k.
+  const double J[2][2] = {{t[0], t[1]}, {n[0], n[1]}};  // J[i][b] = d(local_i)/d(x_b)
+  auto grad = [&](double d_tau, double d_nu, double out[2]) {
+    for (int c = 0; c < 2; ++c) out[c] = (J[0][c] * d_tau + J[1][c] * d_nu) / R;
+  };
+  grad(cu(0), cu(1), w.grad_u[0]);
+  grad(cv(0), cv(1), w.grad_u[1]);
   w.p = cp(0);
   w.rho = w.p / d2q9::cs2;
-  w.grad_p[0] = cp(1) / R;
-  w.grad_p[1] = cp(2) / R;
-  if (quadratic) {
-    // omega = dv/dx - du/dy; u = ... + a2 x^2 + a3 x y + a4 y^2 (per R^2).
-    const double uxy = cu(3), uyy = 2 * cu(4), vxx = 2 * cv(2), vxy = cv(3);
-    w.grad_omega[0] = (vxx - uxy) / (R * R);
-    w.grad_omega[1] = (vxy - uyy) / (R * R);
-  }
+  grad(cp(1), cp(2), w.grad_p);
+  // Second derivatives in the local frame, to the lab: H_ab = J_ia J_jb h_ij.
+  auto hessian = [&](const Eigen::VectorXd& c, double H[2][2]) {
+    const double h[2][2] = {{2 * c(2), c(3)}, {c(3), 2 * c(4)}};
+    for (int a = 0; a < 2; ++a)
+      for (int e = 0; e < 2; ++e) {
+        double s = 0;
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) s += J[i][a] * J[j][e] * h[i][j];
+        H[a][e] = s / (R * R);
+      }
+  };
+  double Hu[2][2], Hv[2][2];
+  hessian(cu, Hu);
+  hessian(cv, Hv);
+  // omega = dv/dx - du/dy.
+  w.grad_omega[0] = Hv[0][0] - Hu[0][1];
+  w.grad_omega[1] = Hv[0][1] - Hu[1][1];
   return w;
 }
 
@@ -178,14 +286,20 @@ SurfaceValues measure_surface(const Block<T>& b, const WallBoundary<T>& wall, co
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(n); ++k) {
     const SurfacePoint& pt = points[k];
     const geometry::Vec2 xw = lab[k];
-    // Neighbouring sample points within the fit radius, at least half a cell apart, as
-    // further no-slip data (walking along the surface both ways).
+    // Neighbouring sample points, at least half a cell apart, as further no-slip data within
+    // the fit radius (walking along the surface both ways).
     std::vector<WallPoint> more;
+    // A closed surface's walk wraps round its first point. The points out to the pressure
+    // fit's radius and a little beyond also give the cells' wall distances.
+    const std::ptrdiff_t np = static_cast<std::ptrdiff_t>(n);
     for (int dir : {-1, 1}) {
       geometry::Vec2 last = xw;
-      for (std::ptrdiff_t j = k + dir; j >= 0 && j < static_cast<std::ptrdiff_t>(n); j += dir) {
+      for (std::ptrdiff_t i = 1; i < np; ++i) {
+        std::ptrdiff_t j = k + dir * i;
+        if (surface.closed) j = (j % np + np) % np;
+        if (j < 0 || j >= np) break;
         const geometry::Vec2& p = lab[j];
-        if (std::hypot(p[0] - xw[0], p[1] - xw[1]) > kFitRadius) break;
+        if (std::hypot(p[0] - xw[0], p[1] - xw[1]) > kPressureFitRadius + 1.5) break;
         if (std::hypot(p[0] - last[0], p[1] - last[1]) < 0.5) continue;
         more.push_back({p, body.velocity(p[0], p[1])});
         last = p;

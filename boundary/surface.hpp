@@ -4,15 +4,33 @@
 // the leading-edge suction parameter (LESP) and the boundary enstrophy flux (BEF), plus the
 // pressure-and-friction force as a check of the momentum exchange (DESIGN.md §2).
 //
-// Reconstruction (per sample point x_w with outward normal n): a weighted least-squares
-// fit over the fluid cells within kFitRadius cells on the fluid side (Eigen), of
+// Reconstruction (per sample point x_w with outward normal n, local coordinates tau along
+// the wall and nu = (x - x_w).n): weighted least-squares fits (Eigen) over nearby fluid cells
 //   u(x) - u_w(x_w) = A (x - x_w) + quadratic terms   (no constant: no slip is exact),
-//   p(x)            = p_w + b.(x - x_w) + quadratic terms,
-// with Gaussian weights of width kFitRadius / 2; wall points near x_w (other sample points,
-// at least half a cell apart) join the velocity fit as further no-slip data, which pins its
-// variation along a curved wall. The velocity gradient at the wall is A,
-// its second derivatives give the wall vorticity gradient, p_w and grad p the wall pressure
-// and its tangential derivative. The wall velocity honoured is the rigid body's at x_w.
+//   p(x)            = p_w + b.(x - x_w) + c tau^2 + e tau nu   (at most linear in nu);
+// wall points near x_w (other sample points, at least half a cell apart) join the velocity
+// fit as further no-slip data, which pins its variation along a curved wall. The velocity
+// gradient at the wall is A, its second derivatives give the wall vorticity gradient, p_w
+// and b the wall pressure and its tangential derivative. The wall velocity honoured is the
+// rigid body's at x_w.
+// Weights: a cell's weight is a Gaussian in its distance r from x_w, cut off smoothly at
+// the fit radius (kFitRadius for the velocity, kPressureFitRadius for the pressure), times
+// a smooth ramp in its signed distance d to the wall (measured to the polyline of the
+// nearby sample points): 0 at d <= ramp[0], 1 at d >= ramp[1]. Every weight is therefore a
+// continuous function of the body pose: a cell that turns fluid or solid, or crosses a fit
+// radius, does so with zero weight, and the fits carry no switch of model (see the ridge in
+// surface.cpp). With the former step weights (Gaussian cut at R, every fluid cell in) the
+// BEF of a static airfoil in a smooth synthetic field changed by 0.13-0.16% between poses
+// whether 0.02 or 0.005 deg apart, a discontinuity; now by 0.045% and 0.0115%, O(step)
+// (tests/test_surface.cpp). Most of the sensors' jumps on a moving body are not the
+// reconstruction's, though: the lattice's own near-wall state jumps. When a cell next to a
+// moving wall is retired or refilled, its neighbour's density can jump by 0.7% (Cp by
+// ~1.4 at the leading edge, Case A at 256 cells per chord) and stay there until the next
+// change, and an acoustic pulse of ~5e-4 in density spreads from it. Tried against that
+// (pitching run, t in [2, 3]): keeping the first cell layer out of the pressure fit (ramp
+// from 0.5 to 1.5 cells) with a 5.5-cell pressure radius halved the largest LESP jump (7.6
+// -> 2.6%) but not BEF's (~20%), and biased the static airfoil's surface drag 3.3% from
+// the momentum exchange (Re 1000, 256 cells per chord; the check allows 2%): not kept.
 // Why a velocity fit rather than the cells' own non-equilibrium stress extrapolated to the
 // wall: on the circular Couette flow the stress extrapolation converged at order 1.0-1.4
 // (1.0% error at 32 cells across the gap) against 1.5-1.9 (0.7%) for the fit, which also
@@ -39,7 +57,13 @@
 
 namespace lbstall::boundary {
 
-inline constexpr double kFitRadius = 3.5;  // cells
+// The fits (cells; see the reconstruction notes above).
+inline constexpr double kFitRadius = 3.5;          // velocity fit radius
+inline constexpr double kPressureFitRadius = 3.5;  // pressure fit radius (may exceed kFitRadius)
+// Wall distances (cells) over which a cell's weight rises from 0 to 1, velocity and pressure.
+inline constexpr double kVelocityRamp[2] = {0.0, 0.5};
+inline constexpr double kPressureRamp[2] = {0.0, 0.5};
+inline constexpr double kRidge = 1e-4;  // on the quadratic coefficients, per unit total weight
 
 // A point of a body's surface, in its body frame (lengths in its reference length).
 struct SurfacePoint {

@@ -56,11 +56,14 @@ TEST(AirfoilStability, CaseAPitchUpAtRe2e5Runs) {
   }
   // Sensor smoothness, reported (not asserted: the 1% bound is not met while the
   // body moves). The largest jump between successive samples relative to the value, per
-  // phase. Measured: 7-12% (LESP, after t = 2) and 20-30% (|BEF|) pitching, against at most
-  // 1.1% and 0.55% for the same airfoil held at 12 deg: the jumps come from cells changing
-  // between solid and fluid. Not from the refilled state: the same run with no refill at
-  // all jumps alike (t in [2, 3]: 3.9-5.1% and 15-22%, against 3.9-5.1% and 15-24%); the
-  // discrete wall itself changes next to a boundary layer only a cell or two thick.
+  // phase. Measured with the pose-continuous wall fit (boundary/surface.hpp): LESP 17.9,
+  // 5.8, 8.8, 10.5% and |BEF| 29.7, 22.5, 17.6, 17.8% for the four windows (with the former
+  // step weights: 65.9, 8.6, 11.6, 5.6% and 29.4, 26.9, 19.5, 27.8%), against at most 1.1%
+  // and 0.55% for the same airfoil held at 12 deg. Not from the refilled state: the same
+  // run with no refill at all jumps alike. What remains is the lattice's own near-wall state:
+  // when a cell next to the leading edge is retired, its neighbour's density jumps by up to
+  // 0.7% (Cp by ~1.4) and stays, and an acoustic pulse of ~5e-4 spreads from it; no fit of
+  // the cells' values can remove a jump of the values themselves.
   for (double t0 : {0.5, 2.0, 4.0, 6.0}) {
     double jl = 0, jb = 0;
     for (std::size_t k = 1; k < ts.size(); ++k) {

@@ -157,3 +157,98 @@ TEST(Surface, ReconstructionOfARigidRotationWithAPressureGradient) {
     EXPECT_NEAR(v.dpds[k], (gx * tx + gy * ty) * d / (u_ref * u_ref), 1e-9) << k;
   }
 }
+
+namespace {
+
+// A smooth synthetic flow fixed to a NACA 0012 at rest at angle alpha (deg) on a 256 cell
+// chord: a stream along the chord through a wall layer of thickness delta = 2 cells, u =
+// U (1 - exp(-d/delta)) e_xi (d the distance to the surface; no slip), and a pressure with a
+// leading-edge suction peak, Cp = -3 exp(-|x_b - x_s|^2 / sigma^2) + 0.5 (xi - 0.3) (x_b
+// body coordinates, x_s = (0.01, 0.012), sigma = 0.03 c). Returns LESP, BEF and the exact
+// LESP of the field (its Cp at the sample points).
+struct SweepResult {
+  double lesp, bef, lesp_exact;
+};
+SweepResult synthetic_airfoil_sensors(double alpha_deg) {
+  const double chord = 256, U = 0.0577, q = 0.5 * U * U, delta = 0.75, sigma = 0.03;
+  const int nx = 330, ny = 160;
+  geometry::Pose pose;
+  pose.pivot = {100.37, 80.21};
+  pose.pivot_xi = 0.25;
+  pose.chord = chord;
+  pose.alpha = alpha_deg * std::numbers::pi / 180;
+  const geometry::RigidBody body(kNaca, pose);
+  auto cp_field = [&](const geometry::Vec2& xb) {
+    const double ex = xb[0] - 0.01, ey = xb[1] - 0.012;
+    return -3 * std::exp(-(ex * ex + ey * ey) / (sigma * sigma)) + 0.5 * (xb[0] - 0.3);
+  };
+  const double ca = std::cos(pose.alpha), sa = std::sin(pose.alpha);
+  Block<double> b(nx, ny);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const geometry::Vec2 xb = pose.to_body({double(x), double(y)});
+      double f = 1;
+      // The exact distance where the wall layer is felt (the level set is no distance).
+      if (body.level(x, y) < 12) {
+        double sd;
+        kNaca.closest(xb, sd);
+        f = sd > 0 ? 1 - std::exp(-sd * chord / delta) : 0;
+      }
+      const double p = d2q9::cs2 + q * cp_field(xb);
+      double g[d2q9::Q];
+      equilibrium(p / d2q9::cs2 - 1, U * f * ca, -U * f * sa, g);
+      b.store(x, y, g);
+    }
+  boundary::WallBoundary<double> wall(nx, ny);
+  boundary::Walls walls;
+  walls.level = [&](double x, double y) { return body.level(x, y); };
+  walls.velocity = [&](double x, double y) { return body.velocity(x, y); };
+  wall.place(walls);
+  const Surface surface = boundary::naca_surface(kNaca, 512);
+  const boundary::FlowScales sc{0.1, U, 1.0, chord};
+  const boundary::SurfaceValues v = boundary::measure_surface(b, wall, body, surface, sc);
+  boundary::SurfaceValues exact = v;
+  for (std::size_t k = 0; k < surface.size(); ++k) exact.cp[k] = cp_field(surface.points[k].body);
+  return {boundary::lesp(surface, v), boundary::bef(surface, v), boundary::lesp(surface, exact)};
+}
+
+}  // namespace
+
+TEST(Surface, SensorsAreContinuousInTheBodyPose) {
+  // The body at rest at alpha = 10.000, 10.005, ..., 10.100 deg in the same body-fixed
+  // smooth field (wall layer 0.75 cells thick, as thin as the study's leading-edge boundary
+  // layer): the exact sensors do not depend on alpha; the reconstructed ones do only through
+  // where the cells lie relative to the wall. Two checks:
+  // 1. The bound. A step of 0.02 deg moves the leading edge by 0.022 cells relative
+  //    to the lattice, about what it moves in one coarse step (one sensor sample) of the
+  //    Case A pitch-up at 256 cells per chord (0.023 cells), so the steps between poses
+  //    0.02 deg apart must stay below 1% of the value.
+  // 2. Continuity. A reconstruction continuous in the pose changes by O(step): quartering
+  //    the step must shrink the largest change about 4x (asserted: > 2.5x). A cell entering
+  //    or leaving a fit with finite weight gives a change independent of the step. Measured
+  //    (largest BEF change at 0.02 / 0.005 deg): 0.045% / 0.0115%, ratio 3.9; with the former
+  //    weights (a Gaussian cut at R, every fluid cell in at full weight) 0.128% / 0.155%,
+  //    ratio 0.8, which fails. LESP changes by 0.003% here (0.013% formerly).
+  // LESP against the field's own (exact, from its Cp at the sample points): within 1.5%
+  // (measured +0.37%; +0.01% formerly).
+  std::vector<double> l, bf;
+  for (int k = 0; k <= 20; ++k) {
+    const double alpha = 10 + 0.005 * k;
+    const SweepResult r = synthetic_airfoil_sensors(alpha);
+    if (k % 4 == 0) std::printf("alpha %.3f: LESP %.6f (exact %.6f), BEF %.4f\n", alpha, r.lesp, r.lesp_exact, r.bef);
+    EXPECT_NEAR(r.lesp / r.lesp_exact, 1, 0.015) << alpha;
+    l.push_back(r.lesp);
+    bf.push_back(r.bef);
+  }
+  auto largest_step = [](const std::vector<double>& v, int stride) {
+    double m = 0;
+    for (std::size_t k = stride; k < v.size(); k += stride) m = std::max(m, std::abs(v[k] / v[k - stride] - 1));
+    return m;
+  };
+  const double l_coarse = largest_step(l, 4), b_coarse = largest_step(bf, 4), b_fine = largest_step(bf, 1);
+  std::printf("largest change between poses 0.02 deg apart: LESP %.4f%%, BEF %.4f%%; 0.005 deg apart: BEF %.4f%%\n",
+              100 * l_coarse, 100 * b_coarse, 100 * b_fine);
+  EXPECT_LT(l_coarse, 0.01);
+  EXPECT_LT(b_coarse, 0.01);
+  EXPECT_GT(b_coarse / b_fine, 2.5);
+}
