@@ -22,6 +22,7 @@
 #include "boundary/surface.hpp"
 #include "boundary/wall.hpp"
 #include "cases/cli.hpp"
+#include "cases/run_support.hpp"
 #include "lbm/fields.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/io/hdf5_file.hpp"
@@ -432,6 +433,11 @@ bool report_divergence(io::H5File& file, const char* program, const BodyFlow<T>&
 template <typename T, typename Cli>
 std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const char* fit_flag,
                                        const char* resolution_flag) {
+  // The populations, the walls' per-cell arrays of the finest level (~60 bytes a cell) and
+  // a checkpoint's copy of both.
+  const LevelRect& fine = setup.grid.rects.front();
+  run::require_memory(cli, resolution_flag,
+                      2 * (population_bytes(setup.grid.rects, sizeof(T)) + 60.0 * fine.nx * double(fine.ny)));
   try {
     return std::make_unique<BodyFlow<T>>(setup);
   } catch (const SetupError& e) {

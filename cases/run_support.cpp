@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace lbstall::run {
@@ -35,6 +36,24 @@ void write_parameters(io::H5File& file, const cli::Parser& cli, const std::strin
       file.set_attribute("/", name, v);
     else
       file.set_attribute("/", name, text);
+  }
+}
+
+void require_memory(const cli::Parser& cli, const std::string& flag, double bytes) {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  while (meminfo >> key >> kb) {
+    if (key == "MemAvailable:") {
+      if (bytes > 1024 * kb) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the run needs about %.1f GB of memory, %.1f GB are available", bytes / 1e9,
+                      1024 * kb / 1e9);
+        cli.fail(flag, text);
+      }
+      return;
+    }
+    meminfo.ignore(256, '\n');
   }
 }
 

@@ -24,6 +24,12 @@ std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::strin
 // text), and the configuration a restart must match (cases/checkpoint.hpp).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
 
+// Exits 2 naming `flag` if a run needing about `bytes` of memory would not fit in what the
+// machine has available now (/proc/meminfo MemAvailable): allocations of Linux succeed
+// beyond it and the kernel kills the process when the pages are touched, which is no
+// error message. Checked before any allocation; silent where /proc/meminfo is missing.
+void require_memory(const cli::Parser& cli, const std::string& flag, double bytes);
+
 // Runs a case's time loop; an exception escaping it (the run file's disk full or gone,
 // memory exhausted) is one line on stderr and exit code 2, never an abort: the run file
 // keeps what its last flush wrote (lbm/io/hdf5_file.hpp), and the last checkpoint stays.

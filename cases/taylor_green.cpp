@@ -47,6 +47,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
 
   // The lattice first: a size the machine cannot hold is a flag error, not a crash after
   // the output file exists.
+  run::require_memory(cli, "--n", 2 * population_bytes({LevelRect{0, 0, o.n, o.n}}, sizeof(T)));
   std::unique_ptr<Block<T>> block;
   try {
     block = std::make_unique<Block<T>>(o.n, o.n);

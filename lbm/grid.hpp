@@ -91,6 +91,14 @@ inline constexpr int kMinMiddleMargin = 2 * kRestrictionDepth + 3;
 inline constexpr int kMaxLevels = 16;
 inline constexpr int kMinRefinedCells = 2 * (2 * kRestrictionDepth + 2);
 
+// Memory the populations of a grid of these levels take (bytes per stored real `real`),
+// ghosts and padding included to within a few %: for a case to check before allocating.
+inline double population_bytes(const std::vector<LevelRect>& rects, std::size_t real) {
+  double n = 0;
+  for (const LevelRect& r : rects) n += (double(r.nx) + 16) * (double(r.ny) + 3) * 9;
+  return n * double(real);
+}
+
 template <typename T>
 class Grid {
  public:
