@@ -3,6 +3,9 @@
 // Case A rate (links re-cut, cells re-tagged and refilled every finest step). Counters:
 // MLUPS (cell updates of all levels per second) and body_fraction, the share of the
 // run time that the body adds to the bare grid (from the median times of the same run).
+// Also what a long run adds (cases/checkpoint.hpp): the divergence check of every level
+// (done once per output sample) as a fraction of a coarse step, and a checkpoint's state
+// image and its HDF5 write.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -68,6 +71,40 @@ void run(benchmark::State& state, Body body, int threads) {
     state.counters["body_fraction"] = 1 - median_seconds[0] / med;
 }
 
+// The divergence check and a checkpoint of the pitching flow, against its coarse step.
+template <typename T>
+void run_safety(benchmark::State& state, bool checkpoint, int threads) {
+  bench::set_threads(threads);
+  bodyflow::Setup s = study_setup();
+  bodyflow::BodyFlow<T> flow(s);
+  for (int k = 0; k < 2; ++k) flow.advance();
+  std::vector<double> step_times, times;
+  for (int k = 0; k < 4; ++k) {
+    const auto t0 = bench::Clock::now();
+    flow.advance();
+    step_times.push_back(bench::seconds_since(t0));
+  }
+  const std::string path = "/tmp/lbstall_bench_checkpoint.h5";
+  double bytes = 0;
+  for (auto _ : state) {
+    const auto t0 = bench::Clock::now();
+    if (checkpoint) {
+      io::StateWriter w;
+      flow.save_state(w);
+      io::H5File f(path);
+      f.write_bytes("/state", w.bytes());
+      f.flush();
+      bytes = double(w.bytes().size());
+    } else {
+      benchmark::DoNotOptimize(flow.check_stability().cell.found);
+    }
+    times.push_back(bench::seconds_since(t0));
+  }
+  std::remove(path.c_str());
+  state.counters["fraction_of_coarse_step"] = bench::median(times) / bench::median(step_times);
+  if (checkpoint) state.counters["MB"] = bytes / 1e6;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,5 +116,12 @@ int main(int argc, char** argv) {
             ->Iterations(12)
             ->Unit(benchmark::kMillisecond);
       }
+    for (bool checkpoint : {false, true}) {
+      const std::string nm = std::string("airfoil256/") + (checkpoint ? "checkpoint" : "stability_check") + "/" + real +
+                             "/threads:2";
+      benchmark::RegisterBenchmark(nm.c_str(), [=](benchmark::State& st) { run_safety<T>(st, checkpoint, 2); })
+          ->Iterations(checkpoint ? 3 : 12)
+          ->Unit(benchmark::kMillisecond);
+    }
   });
 }

@@ -402,10 +402,14 @@ class SnapshotWriter {
 // of any level is unstable or the loads are not finite, says so on stderr (the time, the
 // level and the place in units of `length` from the body's pivot), records /divergence in
 // the run file and returns true; the caller then writes its last snapshot and exits 3.
+// The cell check reads every level once, ~4% of a coarse step of the study's grid
+// (bench_body, airfoil256/stability_check): the cases do it every kCellCheckSamples output
+// samples (< 1% of a run), and check the loads' finiteness at every one.
+inline constexpr int kCellCheckSamples = 4;
 template <typename T>
 bool report_divergence(io::H5File& file, const char* program, const BodyFlow<T>& flow, double t, double length,
-                       double u_ref, bool loads_finite) {
-  const auto bad = flow.check_stability();
+                       double u_ref, bool loads_finite, bool check_cells) {
+  const auto bad = check_cells || !loads_finite ? flow.check_stability() : typename BodyFlow<T>::Divergence{};
   if (!bad.cell.found && loads_finite) return false;
   const geometry::Vec2 c = flow.body().pose().pivot;
   const double x = (bad.x - c[0]) / length, y = (bad.y - c[1]) / length;

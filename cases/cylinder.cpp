@@ -155,7 +155,8 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       file->append("/timeseries/dp", dp);
     }
     ++samples;
-    if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl))) {
+    if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl),
+                                      samples % bodyflow::kCellCheckSamples == 0)) {
       // The last state for inspection: every level, solid cells masked, lengths in D.
       const std::vector<double> fluid = flow->wall().fluid_mask();
       const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);

@@ -217,7 +217,8 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
       ++samples;
       // The divergence check (every level's cells, once per output sample: a few % of a
       // run) and the loads' and sensors' own NaN.
-      if (bodyflow::report_divergence(*file, program, *flow, t, N, U, std::isfinite(cd + cl + cm + lesp + bef))) {
+      if (bodyflow::report_divergence(*file, program, *flow, t, N, U, std::isfinite(cd + cl + cm + lesp + bef),
+                                      samples % bodyflow::kCellCheckSamples == 0)) {
         snapshots.write(*flow, surface, sv, t);
         return 3;
       }
