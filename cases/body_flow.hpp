@@ -360,12 +360,11 @@ SensorReading read_sensors(const BodyFlow<T>& flow, const boundary::Surface& sur
 template <typename T>
 class SnapshotWriter {
  public:
-  SnapshotWriter(io::H5File& file, const std::string& h5_path, double length, double u_ref, geometry::Vec2 pivot)
-      : file_(file), h5_(h5_path), xmf_(std::filesystem::path(h5_path).replace_extension(".xmf").string()),
-        length_(length), scales_{length, u_ref, -pivot[0] / length, -pivot[1] / length} {
-    file_.create_group("/surface");
-  }
-  // Checkpoints: how many snapshots the file holds and the sidecar's list of them.
+  SnapshotWriter(const std::string& h5_path, double length, double u_ref, geometry::Vec2 pivot)
+      : h5_(h5_path), xmf_(std::filesystem::path(h5_path).replace_extension(".xmf").string()),
+        length_(length), scales_{length, u_ref, -pivot[0] / length, -pivot[1] / length} {}
+  // Checkpoints: how many snapshots the file holds and the sidecar's list of them. Loading
+  // touches no file; write_sidecar() rewrites the sidecar once the run file is cut back.
   int count() const { return count_; }
   void save_state(io::StateWriter& out) const {
     out.put(std::int32_t(count_));
@@ -374,23 +373,23 @@ class SnapshotWriter {
   void load_state(io::StateReader& in) {
     count_ = in.get<std::int32_t>();
     grids_ = io::load_xdmf_grids(in);
-    io::write_xdmf(xmf_, h5_, grids_);
   }
-  void write(const BodyFlow<T>& flow, const boundary::Surface& surface, const boundary::SurfaceValues& sv, double t) {
+  void write_sidecar() const { io::write_xdmf(xmf_, h5_, grids_); }
+  void write(io::H5File& file, const BodyFlow<T>& flow, const boundary::Surface& surface,
+             const boundary::SurfaceValues& sv, double t) {
     const geometry::RigidBody now = flow.body_now_in_block();
     const std::string group = io::snapshot_group(count_);
-    write_surface(file_, "/surface/" + group.substr(std::string("/snapshots/").size()), surface, sv, now.pose(),
+    write_surface(file, "/surface/" + group.substr(std::string("/snapshots/").size()), surface, sv, now.pose(),
                   length_, t);
     const std::vector<double> fluid = flow.wall().fluid_mask();
-    for (auto& g : io::write_grid_snapshot(file_, group, flow.grid(), t, scales_, &fluid)) grids_.push_back(g);
-    file_.set_attribute(group, "alpha", now.pose().alpha * 180 / 3.14159265358979323846);
+    for (auto& g : io::write_grid_snapshot(file, group, flow.grid(), t, scales_, &fluid)) grids_.push_back(g);
+    file.set_attribute(group, "alpha", now.pose().alpha * 180 / 3.14159265358979323846);
     ++count_;
-    io::write_xdmf(xmf_, h5_, grids_);
-    file_.flush();
+    write_sidecar();
+    file.flush();
   }
 
  private:
-  io::H5File& file_;
   std::string h5_, xmf_;
   double length_;
   io::Scales scales_;
@@ -436,7 +435,7 @@ bool report_divergence(io::H5File& file, const char* program, const BodyFlow<T>&
 // the grid does not fit in memory.
 template <typename T, typename Cli>
 std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const char* fit_flag,
-                                       const char* resolution_flag) {
+                                       const char* resolution_flag, const char* layout_flag = nullptr) {
   // The populations, the walls' per-cell arrays of the finest level (~60 bytes a cell) and
   // a checkpoint's copy of both.
   const LevelRect& fine = setup.grid.rects.front();
@@ -452,7 +451,7 @@ std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const
     cli.fail(resolution_flag, "the grid does not fit in memory");
   } catch (const std::invalid_argument& e) {
     // Level sizes and nesting margins (lbm/grid.cpp) the case's checks did not foresee.
-    cli.fail(fit_flag, std::string("the refined levels do not fit (") + e.what() + ")");
+    cli.fail(layout_flag ? layout_flag : fit_flag, std::string("the refined levels do not fit (") + e.what() + ")");
   }
 }
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,10 +18,12 @@ namespace {
 
 constexpr const char* kFormat = "lbstall checkpoint 1";
 
-volatile std::sig_atomic_t g_signal = 0;
+// Set by the handler (which may run on any thread), read by the loop: lock-free atomic.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_stop_signal(int sig) {
-  g_signal = sig;
+  g_signal.store(sig, std::memory_order_relaxed);
   // The next one of the same kind is the default action: a user pressing ^C twice means it.
   std::signal(sig, SIG_DFL);
 }
@@ -46,11 +49,21 @@ bool sync_path(const std::string& path, bool directory) {
   return ok;
 }
 
-// Flags a restart may change, since they do not alter the computed flow: the end time,
-// threads (restarts are bitwise only at equal thread counts: OpenMP reductions, documented
-// in the README), progress, output and the checkpoint flags.
-const std::set<std::string> kRestartFree = {"t-end", "threads", "quiet", "out", "checkpoint-every",
-                                             "checkpoint", "restart", "stop-at"};
+// Flags a restart may change, since they do not alter the run: threads (restarts are
+// bitwise only at equal thread counts, README), progress, the output's name and the
+// checkpoint flags. Not --t-end: the snapshot schedule, the last sample and (Case A/B) the
+// finest level's extent follow from it.
+const std::set<std::string> kRestartFree = {"threads", "quiet", "out", "checkpoint-every", "checkpoint", "restart",
+                                             "stop-at"};
+
+// The same file, however spelled (the files need not exist yet).
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  const auto ca = std::filesystem::weakly_canonical(a, ec);
+  if (ec) return a == b;
+  const auto cb = std::filesystem::weakly_canonical(b, ec);
+  return ec ? a == b : ca == cb;
+}
 
 }  // namespace
 
@@ -59,7 +72,7 @@ void CheckpointOptions::add_flags(cli::Parser& cli, const char* time_unit) {
   cli.option("checkpoint-every", every,
              "write a checkpoint every this much simulated time (" + u + "; 0: none, but SIGINT/SIGTERM still write one)");
   cli.option("checkpoint", path, "checkpoint file (default: the --out file's name with .checkpoint.h5)");
-  cli.option("restart", restart, "continue the run of this checkpoint (same flags; --t-end may grow)");
+  cli.option("restart", restart, "continue the run of this checkpoint (same flags, same --t-end)");
   cli.option("stop-at", stop_at, "write a checkpoint and stop at this time (" + u + "; 0: run to --t-end)");
 }
 
@@ -70,7 +83,10 @@ void CheckpointOptions::check(const cli::Parser& cli, double t_end, const std::s
   const bool beside_out = path.empty();  // then its folder is --out's, which open_output checks
   if (beside_out) path = std::filesystem::path(out).replace_extension(".checkpoint.h5").string();
   if (std::filesystem::path(path).extension() == ".tmp") cli.fail("--checkpoint", "must not end in .tmp (the partial file's name)");
-  if (path == out) cli.fail("--checkpoint", "must differ from --out");
+  const std::string sidecar = std::filesystem::path(out).replace_extension(".xmf").string();
+  for (const std::string& mine : {path, path + ".tmp"})
+    if (same_file(mine, out) || same_file(mine, sidecar))
+      cli.fail("--checkpoint", "must differ from --out and its sidecar (also as '" + mine + "')");
   if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--checkpoint", "must not end in .xmf (the sidecar's name)");
   if (!beside_out) {
     // Where the checkpoint goes must be writable now, not first found out at the first
@@ -84,7 +100,7 @@ void CheckpointOptions::check(const cli::Parser& cli, double t_end, const std::s
   if (restarting()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(restart, ec)) cli.fail("--restart", "no such file '" + restart + "'");
-    if (std::filesystem::equivalent(restart, out, ec)) cli.fail("--restart", "is the run file (--out), not a checkpoint");
+    if (same_file(restart, out)) cli.fail("--restart", "is the run file (--out), not a checkpoint");
   }
 }
 
@@ -99,6 +115,11 @@ Checkpointer::Checkpointer(const CheckpointOptions& o, std::string program, std:
                            long steps_per_checkpoint, long stop_step)
     : o_(o), program_(std::move(program)), configuration_(std::move(configuration)), file_(o.path),
       every_(steps_per_checkpoint), stop_step_(stop_step) {}
+
+void Checkpointer::check_resume(const cli::Parser& cli, long k, long last) const {
+  if (k >= last) cli.fail("--t-end", "the checkpoint is at its end already: nothing left to run");
+  if (stop_step_ != 0 && stop_step_ <= k) cli.fail("--stop-at", "the checkpoint is at or past it already");
+}
 
 bool Checkpointer::due(long k) const {
   return (every_ > 0 && k % every_ == 0) || (stop_step_ > 0 && k == stop_step_) || stop_signal() != 0;
@@ -120,7 +141,7 @@ void Checkpointer::write(double t, const std::function<void(io::StateWriter&)>& 
       f.set_attribute("/", "t", t);
       f.set_attribute("/", "checksum", checksum(w.bytes()));
       f.write_bytes("/state", w.bytes());
-      f.flush();
+      f.close();  // throws if the last writes fail: then the old checkpoint stays
     }
     // On disk before it replaces the last good one, and the rename on disk after it.
     if (!sync_path(tmp, false)) throw std::runtime_error("cannot sync '" + tmp + "'");
@@ -134,6 +155,14 @@ void Checkpointer::write(double t, const std::function<void(io::StateWriter&)>& 
                  file_.c_str(), e.what());
     std::exit(2);
   }
+}
+
+int Checkpointer::after_step(long k, long last, double t, io::H5File& run_file,
+                             const std::function<void(io::StateWriter&)>& fill) const {
+  if (!due(k) || k >= last) return -1;
+  run_file.sync();  // the checkpoint must never be ahead of the run file on disk
+  write(t, fill);
+  return stop(k) ? stopped(t) : -1;
 }
 
 int Checkpointer::stopped(double t) const {
@@ -188,12 +217,24 @@ void restore(const std::vector<unsigned char>& image, const cli::Parser& cli,
   }
 }
 
+std::unique_ptr<io::H5File> open_run(const cli::Parser& cli, const std::string& out, const Checkpointer& checkpoints,
+                                     const std::string& configuration, long last_step,
+                                     const std::function<Resumed(io::StateReader&)>& load, const std::string& hint) {
+  if (!checkpoints.restarting()) return open_output(cli, out);
+  Resumed at;
+  restore(checkpoints.read_restart(cli), cli, [&](io::StateReader& in) { at = load(in); }, hint);
+  checkpoints.check_resume(cli, at.step, last_step);
+  auto file = open_output(cli, out, true);
+  resume_run_file(cli, *file, configuration, at.samples, at.snapshots);
+  return file;
+}
+
 void catch_stop_signals() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 }
 
-int stop_signal() { return g_signal; }
+int stop_signal() { return g_signal.load(std::memory_order_relaxed); }
 
 void resume_run_file(const cli::Parser& cli, io::H5File& file, const std::string& configuration,
                      std::uint64_t samples, int snapshots) {
@@ -209,6 +250,9 @@ void resume_run_file(const cli::Parser& cli, io::H5File& file, const std::string
                               ", the checkpoint " + std::to_string(samples) + ": not this run's file");
       file.truncate(path, samples);
     }
+    // A divergence recorded after the checkpoint is not this run's any more.
+    if (file.exists("/divergence")) file.remove("/divergence");
+    file.remove_attribute("/", "diverged_at");
     for (const char* group : {"/snapshots", "/surface"})
       for (const std::string& name : file.children(group)) {
         char* end = nullptr;

@@ -9,10 +9,13 @@
 // the run from the same flags, loads the image and continues the run file where the
 // checkpoint left it (time series cut to its length, later snapshots removed), so that
 // the restarted run's file is bitwise the uninterrupted run's (tests/check_restart.sh).
+// Settling phases before t = 0 (Case A/B) are loop steps like the others (k <= 0).
 #pragma once
 
 #include <csignal>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,11 @@ class Checkpointer {
   // Writes the checkpoint of simulated time t with the state `fill` writes. Exits 2 with a
   // message naming --checkpoint if the file cannot be written.
   void write(double t, const std::function<void(io::StateWriter&)>& fill) const;
+  // What a loop calls after step k (time t) of a run ending at step `last`: if a
+  // checkpoint is due, syncs the run file and writes one with `fill`; the exit code if the
+  // run stops here (stopped()), else -1.
+  int after_step(long k, long last, double t, io::H5File& run_file,
+                 const std::function<void(io::StateWriter&)>& fill) const;
   // The exit code after stop(): 0 for --stop-at, 128 + signal number for a signal, with a
   // message on stderr saying how to continue.
   int stopped(double t) const;
@@ -60,6 +68,10 @@ class Checkpointer {
   // The state image of --restart, checked against this run (case, code version,
   // configuration, checksum); exits 2 naming --restart on any mismatch or damage.
   std::vector<unsigned char> read_restart(const cli::Parser& cli) const;
+  bool restarting() const { return o_.restarting(); }
+  // After loading a checkpoint of loop step k, in a run that ends at step `last`: exit 2
+  // naming --t-end or --stop-at if nothing is left to run or the stop is behind.
+  void check_resume(const cli::Parser& cli, long k, long last) const;
   const std::string& file() const { return file_; }
 
  private:
@@ -74,6 +86,21 @@ class Checkpointer {
 // `hint` (what may have changed) appended.
 void restore(const std::vector<unsigned char>& image, const cli::Parser& cli,
              const std::function<void(io::StateReader&)>& load, const std::string& hint = "");
+
+// Where a loaded checkpoint leaves the loop and its run file.
+struct Resumed {
+  long step = 0;               // the loop step the checkpoint was written after
+  std::uint64_t samples = 0;   // /timeseries length then
+  int snapshots = 0;           // /snapshots/N, /surface/N with N below this then
+};
+
+// The run file of a case: created; or, with --restart, the checkpoint read and loaded by
+// `load` (which returns where it leaves the run) and checked against this run before the
+// file is reopened and cut back to it (resume_run_file). Nothing is touched if the
+// checkpoint is bad. last_step: the loop's last step (--t-end).
+std::unique_ptr<io::H5File> open_run(const cli::Parser& cli, const std::string& out, const Checkpointer& checkpoints,
+                                     const std::string& configuration, long last_step,
+                                     const std::function<Resumed(io::StateReader&)>& load, const std::string& hint = "");
 
 // SIGINT and SIGTERM set a flag (the first one: a second one kills as usual) that
 // Checkpointer::due() reads; 0 until one arrives.

@@ -64,21 +64,10 @@ struct Options {
 template <typename T>
 int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t,
         double dp_front, double dp_back, double y_probe) {
-  std::unique_ptr<bodyflow::BodyFlow<T>> flow;
-  try {
-    flow = std::make_unique<bodyflow::BodyFlow<T>>(setup);
-  } catch (const bodyflow::SetupError& e) {
-    const bool fit = e.kind == bodyflow::SetupError::Kind::does_not_fit;
-    cli.fail(fit && o.setup == "unconfined" ? "--refined-half" : "--cells-per-diameter", e.what());
-  } catch (const std::bad_alloc&) {
-    cli.fail("--cells-per-diameter", "the grid does not fit in memory");
-  } catch (const std::length_error&) {
-    cli.fail("--cells-per-diameter", "the grid does not fit in memory");
-  } catch (const std::invalid_argument& e) {
-    // The grid's own layout checks (level sizes, nesting margins): what the checks in
-    // main() do not foresee is still a flag error, not an abort.
-    cli.fail("--levels", std::string("the refined levels do not fit the domain (") + e.what() + ")");
-  }
+  // The grid's own layout checks (level sizes, nesting margins) the checks in main() do
+  // not foresee are --levels errors.
+  auto flow = bodyflow::make_flow<T>(cli, setup, o.setup == "unconfined" ? "--refined-half" : "--cells-per-diameter",
+                                     "--cells-per-diameter", "--levels");
   const bool channel = o.setup == "channel";
   const double D = o.cells_per_diameter, U = o.u_lattice, q = 0.5 * U * U * D;  // rho = 1
   const int per = flow->fine_steps_per_advance();
@@ -88,9 +77,6 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
   const std::string config = run::configuration(cli);
   run::Checkpointer checkpoints(o.checkpoint, "cylinder", config, coarse_steps(o.checkpoint.every),
                                 coarse_steps(o.checkpoint.stop_at));
-  const std::vector<unsigned char> image =
-      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
-  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
   // What a checkpoint holds: the flow and the loop's position (the run file holds only
   // time series until the end).
   long k0 = 0;
@@ -101,15 +87,18 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     w.put(std::int64_t(k));
     w.put(samples);
   };
+  const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
+  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+    in.section("cylinder");
+    flow->load_state(in);
+    k0 = static_cast<long>(in.get<std::int64_t>());
+    in.get(samples);
+    return run::Resumed{k0, samples, 0};
+  });
+  // A sidecar is written only with a divergence snapshot, which the restart removed.
   if (o.checkpoint.restarting()) {
-    run::restore(image, cli, [&](io::StateReader& in) {
-      in.section("cylinder");
-      flow->load_state(in);
-      k0 = static_cast<long>(in.get<std::int64_t>());
-      in.get(samples);
-    });
-    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
-    run::resume_run_file(cli, *file, config, samples, 0);
+    std::error_code ignored;
+    std::filesystem::remove(xmf, ignored);
   }
   run::write_parameters(*file, cli, "cylinder");
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
@@ -124,57 +113,56 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     const double tr = flow->fine_steps() / steps_per_t / o.ramp;
     if (channel) flow->far_field().velocity_scale = o.ramp <= 0 || tr >= 1 ? 1 : std::pow(std::sin(0.5 * std::numbers::pi * tr), 2);
     flow->advance();
-    if (k % sample != 0 && k != total) continue;
-    const double t = flow->fine_steps() / steps_per_t;
-    const auto interval = flow->take_interval();
-    const auto& L = interval.load;
-    const double cd = L.fx / q, cl = L.fy / q;
-    file->append("/timeseries/t", t);
-    file->append("/timeseries/cd", cd);
-    file->append("/timeseries/cl", cl);
-    // Moment about the centre over q D^2, counter-clockwise positive (a cylinder has no
-    // nose to be up).
-    file->append("/timeseries/cm", L.mz / (q * D));
-    // Pressure + friction integrated over the reconstructed surface: a check of the exchange.
-    const boundary::SurfaceValues sv = flow->measure(surface, U, D);
-    const boundary::WallLoad F = boundary::surface_force(surface, sv, D, flow->body_now_in_block().pose().pivot);
-    file->append("/timeseries/cd_surface", F.fx / q);
-    file->append("/timeseries/cl_surface", F.fy / q);
-    if (k == total) bodyflow::write_surface(*file, "/surface/000000", surface, sv, flow->body_now_in_block().pose(), D, t);
-    if (setup.motion) {
-      file->append("/timeseries/fresh_cells", interval.fresh);
-      file->append("/timeseries/retired_cells", interval.retired);
-    }
-    if (channel) {
-      // The benchmark's points lie on the surface: extrapolate linearly from 1.5 and 2.5
-      // cells out along the axis, where the bilinear stencils hold fluid cells only.
-      auto surface_rho = [&](double x, double dir) {
-        return 2.5 * flow->density_at(x + 1.5 * dir, y_probe) - 1.5 * flow->density_at(x + 2.5 * dir, y_probe);
-      };
-      const double dp = d2q9::cs2 * (surface_rho(dp_front, -1) - surface_rho(dp_back, 1)) / (U * U);
-      file->append("/timeseries/dp", dp);
-    }
-    ++samples;
-    if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl),
-                                      samples % bodyflow::kCellCheckSamples == 0)) {
-      // The last state for inspection: every level, solid cells masked, lengths in D.
-      const std::vector<double> fluid = flow->wall().fluid_mask();
-      const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
-      io::write_xdmf(std::filesystem::path(o.out).replace_extension(".xmf").string(), o.out, grids);
+    if (k % sample == 0 || k == total) {
+      const double t = flow->fine_steps() / steps_per_t;
+      const auto interval = flow->take_interval();
+      const auto& L = interval.load;
+      const double cd = L.fx / q, cl = L.fy / q;
+      file->append("/timeseries/t", t);
+      file->append("/timeseries/cd", cd);
+      file->append("/timeseries/cl", cl);
+      // Moment about the centre over q D^2, counter-clockwise positive (a cylinder has no
+      // nose to be up).
+      file->append("/timeseries/cm", L.mz / (q * D));
+      // Pressure + friction integrated over the reconstructed surface: a check of the exchange.
+      const boundary::SurfaceValues sv = flow->measure(surface, U, D);
+      const boundary::WallLoad F = boundary::surface_force(surface, sv, D, flow->body_now_in_block().pose().pivot);
+      file->append("/timeseries/cd_surface", F.fx / q);
+      file->append("/timeseries/cl_surface", F.fy / q);
+      if (k == total) bodyflow::write_surface(*file, "/surface/000000", surface, sv, flow->body_now_in_block().pose(), D, t);
+      if (setup.motion) {
+        file->append("/timeseries/fresh_cells", interval.fresh);
+        file->append("/timeseries/retired_cells", interval.retired);
+      }
+      if (channel) {
+        // The benchmark's points lie on the surface: extrapolate linearly from 1.5 and 2.5
+        // cells out along the axis, where the bilinear stencils hold fluid cells only.
+        auto surface_rho = [&](double x, double dir) {
+          return 2.5 * flow->density_at(x + 1.5 * dir, y_probe) - 1.5 * flow->density_at(x + 2.5 * dir, y_probe);
+        };
+        const double dp = d2q9::cs2 * (surface_rho(dp_front, -1) - surface_rho(dp_back, 1)) / (U * U);
+        file->append("/timeseries/dp", dp);
+      }
+      ++samples;
+      if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl),
+                                        samples % bodyflow::kCellCheckSamples == 0)) {
+        // The last state for inspection: every level, solid cells masked, lengths in D.
+        const std::vector<double> fluid = flow->wall().fluid_mask();
+        const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
+        io::write_xdmf(xmf, o.out, grids);
+        file->flush();
+        return 3;
+      }
+      char note[96];
+      std::snprintf(note, sizeof note, "cd %.4f cl %+.4f", cd, cl);
+      progress.update(k * per, t, o.t_end, note);
       file->flush();
-      return 3;
     }
-    char note[96];
-    std::snprintf(note, sizeof note, "cd %.4f cl %+.4f", cd, cl);
-    progress.update(k * per, t, o.t_end, note);
-    file->flush();
-    if (checkpoints.due(k) && k < total) {
-      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
-      if (checkpoints.stop(k)) return checkpoints.stopped(t);
-    }
+    const double t = flow->fine_steps() / steps_per_t;
+    if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
+      return code;
   }
   progress.finish(o.t_end);
-  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 

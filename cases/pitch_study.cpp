@@ -96,37 +96,30 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   run::Checkpointer checkpoints(o.checkpoint, program, config, coarse_steps(o.checkpoint.every),
                                 coarse_steps(o.checkpoint.stop_at));
   // The time loop's own state, with the flow, the controller and the snapshot list what
-  // a checkpoint holds.
-  long k0 = 0, start = 0;
+  // a checkpoint holds. Loop steps k = -settle + 1 ... 0 settle the flow at alpha0, k = 1
+  // ... total are the run (t = k per / steps_per_t); k0 is the last step done.
+  long k0 = -settle;
   double lesp_f = 0, bef_f = 0, t_last = 0;
   std::uint64_t samples = 0;
   std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
-  // A restarted run reopens its file (changed only once the checkpoint is loaded and
-  // checked against it).
-  const std::vector<unsigned char> image =
-      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
-  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, rest.pivot);
-  if (o.checkpoint.restarting()) {
-    run::restore(image, cli, [&](io::StateReader& in) {
-      in.section("pitch study");
-      flow->load_state(in);
-      controller.load_state(in);
-      k0 = static_cast<long>(in.get<std::int64_t>());
-      start = static_cast<long>(in.get<std::int64_t>());
-      in.get(lesp_f);
-      in.get(bef_f);
-      in.get(t_last);
-      in.get(samples);
-      in.get_exact(alpha_taken, alpha_taken.size(), "the --snapshot-alphas marks");
-      in.get_exact(time_taken, time_taken.size(), "the --snapshot-times marks");
-      snapshots.load_state(in);
-    }, " (Case A/B size the finest level for the angles up to --t-end: restart with the original --t-end)");
-    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
-    run::resume_run_file(cli, *file, config, samples, snapshots.count());
-  }
+  bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, rest.pivot);
+  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+    in.section("pitch study");
+    flow->load_state(in);
+    controller.load_state(in);
+    k0 = static_cast<long>(in.get<std::int64_t>());
+    in.get(lesp_f);
+    in.get(bef_f);
+    in.get(t_last);
+    in.get(samples);
+    in.get_exact(alpha_taken, alpha_taken.size(), "the --snapshot-alphas marks");
+    in.get_exact(time_taken, time_taken.size(), "the --snapshot-times marks");
+    snapshots.load_state(in);
+    return run::Resumed{k0, samples, snapshots.count()};
+  }, " (Case A/B size the finest level for the angles up to --t-end: restart with the original --t-end)");
+  if (o.checkpoint.restarting()) snapshots.write_sidecar();
   run::write_parameters(*file, cli, program);
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
@@ -148,7 +141,6 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     flow->save_state(w);
     controller.save_state(w);
     w.put(std::int64_t(k));
-    w.put(std::int64_t(start));
     w.put(lesp_f);
     w.put(bef_f);
     w.put(t_last);
@@ -157,24 +149,25 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     w.put(time_taken);
     snapshots.save_state(w);
   };
+  auto checkpoint_after = [&](long k, double t) {
+    return checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); });
+  };
 
   run::catch_stop_signals();
-  if (!o.checkpoint.restarting()) {
-    if (!o.quiet && settle > 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, settle_steps / steps_per_t);
-    for (long k = 0; k < settle && !run::stop_signal(); ++k) flow->advance();
-    if (run::stop_signal()) {
-      std::fprintf(stderr, "%s: interrupted while settling, before anything was written to keep\n", program);
-      return 128 + run::stop_signal();
-    }
-    flow->take_interval();
-    start = flow->fine_steps();
-  }
+  if (!o.quiet && k0 < 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, -k0 * per / steps_per_t);
   const double t_warm = controller.params().tracking.t_warm;
   write_events();
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+  run::Progress progress((total + settle) * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, (k0 + settle) * per);
   for (long k = k0 + 1; k <= total; ++k) {
     flow->advance();
-    const double t = (flow->fine_steps() - start) / steps_per_t;
+    const double t = k * per / steps_per_t;
+    if (k <= 0) {
+      // Settling: nothing sampled; its loads are not the run's.
+      if (k == 0) flow->take_interval();
+      progress.update((k + settle) * per, t, o.t_end, "settling at alpha0");
+      if (const int code = checkpoint_after(k, t); code >= 0) return code;
+      continue;
+    }
     // The sensors and the controller, every coarsest step (what a controller sampling at
     // that rate would see).
     const bodyflow::SensorReading r = bodyflow::read_sensors(*flow, surface, o.sensors, U, N, o.re);
@@ -215,17 +208,17 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
       file->append("/timeseries/sigma_bef", t < t_warm ? NAN : controller.sigma_bef());
       file->append("/timeseries/control_state", static_cast<double>(controller.state()));
       ++samples;
-      // The divergence check (every level's cells, once per output sample: a few % of a
-      // run) and the loads' and sensors' own NaN.
+      // The divergence check (every level's cells every kCellCheckSamples output samples)
+      // and the loads' and sensors' own NaN at every one.
       if (bodyflow::report_divergence(*file, program, *flow, t, N, U, std::isfinite(cd + cl + cm + lesp + bef),
                                       samples % bodyflow::kCellCheckSamples == 0)) {
-        snapshots.write(*flow, surface, sv, t);
+        snapshots.write(*file, *flow, surface, sv, t);
         return 3;
       }
       char note[128];
       std::snprintf(note, sizeof note, "alpha %.2f deg | cl %.3f | LESP %.4f | BEF %+.1f | %s", cmd.alpha * deg, cl,
                     lesp, bef, std::string(control::name(controller.state())).c_str());
-      progress.update(k * per, t, o.t_end, note);
+      progress.update((k + settle) * per, t, o.t_end, note);
       file->flush();
     }
     // Snapshots: at the interval, when alpha first passes each listed angle (rising), at
@@ -241,16 +234,11 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
         time_taken[j] = 1;
         take = true;
       }
-    if (take) snapshots.write(*flow, surface, sv, t);
-    if (checkpoints.due(k) && k < total) {
-      file->flush();
-      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
-      if (checkpoints.stop(k)) return checkpoints.stopped(t);
-    }
+    if (take) snapshots.write(*file, *flow, surface, sv, t);
+    if (const int code = checkpoint_after(k, t); code >= 0) return code;
   }
   progress.finish(o.t_end);
   file->flush();
-  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 

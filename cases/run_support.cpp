@@ -62,9 +62,13 @@ int guarded(const char* program, const std::function<int()>& body) {
     return body();
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "%s: out of memory during the run; the run file keeps what was written up to its last flush\n", program);
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {
+    // What the file layer throws (lbm/io): the disk, not the physics.
     std::fprintf(stderr, "%s: --out: %s (disk full or removed?); the run file keeps what was written up to its last flush\n",
                  program, e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s; the run file keeps what was written up to its last flush\n", program,
+                 e.what());
   }
   return 2;
 }

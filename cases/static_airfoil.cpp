@@ -58,13 +58,9 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
   const std::string config = run::configuration(cli);
   run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, coarse_steps(o.checkpoint.every),
                                 coarse_steps(o.checkpoint.stop_at));
-  const std::vector<unsigned char> image =
-      o.checkpoint.restarting() ? checkpoints.read_restart(cli) : std::vector<unsigned char>{};
-  auto file = run::open_output(cli, o.out, o.checkpoint.restarting());
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  bodyflow::SnapshotWriter<T> snapshots(*file, o.out, N, U, flow->body().pose().pivot);
-  auto snapshot = [&](double t) { snapshots.write(*flow, surface, flow->measure(surface, U, N), t); };
+  bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, flow->body().pose().pivot);
   // What a checkpoint holds: the flow, the loop's position, what the run file holds.
   long k0 = 0;
   std::uint64_t samples = 0;
@@ -75,17 +71,16 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
     w.put(samples);
     snapshots.save_state(w);
   };
-  if (o.checkpoint.restarting()) {
-    run::restore(image, cli, [&](io::StateReader& in) {
-      in.section("static_airfoil");
-      flow->load_state(in);
-      k0 = static_cast<long>(in.get<std::int64_t>());
-      in.get(samples);
-      snapshots.load_state(in);
-    });
-    if (k0 > total) cli.fail("--t-end", "the checkpoint is past it");
-    run::resume_run_file(cli, *file, config, samples, snapshots.count());
-  }
+  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+    in.section("static_airfoil");
+    flow->load_state(in);
+    k0 = static_cast<long>(in.get<std::int64_t>());
+    in.get(samples);
+    snapshots.load_state(in);
+    return run::Resumed{k0, samples, snapshots.count()};
+  });
+  if (o.checkpoint.restarting()) snapshots.write_sidecar();
+  auto snapshot = [&](double t) { snapshots.write(*file, *flow, surface, flow->measure(surface, U, N), t); };
   run::write_parameters(*file, cli, "static_airfoil");
   file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
@@ -129,15 +124,11 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       file->flush();
     }
     if ((snap && k % snap == 0) || k == total) snapshot(t);
-    if (checkpoints.due(k) && k < total) {
-      file->flush();
-      checkpoints.write(t, [&](io::StateWriter& w) { save(w, k); });
-      if (checkpoints.stop(k)) return checkpoints.stopped(t);
-    }
+    if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
+      return code;
   }
   progress.finish(o.t_end);
   file->flush();
-  if (o.checkpoint.every > 0) checkpoints.write(o.t_end, [&](io::StateWriter& w) { save(w, total); });
   return 0;
 }
 

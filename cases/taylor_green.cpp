@@ -78,24 +78,17 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     w.put(last);
     io::save_xdmf_grids(w, grids);
   };
-  std::unique_ptr<io::H5File> file;
-  if (o.checkpoint.restarting()) {
-    run::restore(checkpoints.read_restart(cli), cli, [&](io::StateReader& in) {
-      in.section("taylor_green");
-      b.load_state(in);
-      first = static_cast<long>(in.get<std::int64_t>()) + 1;
-      next_snap = static_cast<long>(in.get<std::int64_t>());
-      snapshots = in.get<std::int32_t>();
-      in.get(samples);
-      in.get(last);
-      grids = io::load_xdmf_grids(in);
-    });
-    if (first > total + 1) cli.fail("--t-end", "the checkpoint is past it");
-    file = run::open_output(cli, o.out, true);
-    run::resume_run_file(cli, *file, config, samples, snapshots);
-  } else {
-    file = run::open_output(cli, o.out);
-  }
+  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+    in.section("taylor_green");
+    b.load_state(in);
+    first = static_cast<long>(in.get<std::int64_t>()) + 1;
+    next_snap = static_cast<long>(in.get<std::int64_t>());
+    snapshots = in.get<std::int32_t>();
+    in.get(samples);
+    in.get(last);
+    grids = io::load_xdmf_grids(in);
+    return run::Resumed{first - 1, samples, snapshots};
+  });
   run::write_parameters(*file, cli, "taylor_green");
   file->set_attribute("/", "tau_lattice", tau);
   file->set_attribute("/", "nu_lattice", s.nu());
@@ -155,10 +148,10 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     char note[64];
     std::snprintf(note, sizeof note, "L2 error %.3e", last.l2_velocity);
     progress.update(step, step / steps_per_t, o.t_end, note);
-    if (checkpoints.due(step) || (per_checkpoint > 0 && step == total)) {
-      checkpoints.write(step / steps_per_t, [&](io::StateWriter& w) { save(w, step); });
-      if (checkpoints.stop(step) && step < total) return checkpoints.stopped(step / steps_per_t);
-    }
+    if (const int code = checkpoints.after_step(step, total, step / steps_per_t, *file,
+                                                [&](io::StateWriter& w) { save(w, step); });
+        code >= 0)
+      return code;
   }
   progress.finish(o.t_end);
   if (!o.quiet)

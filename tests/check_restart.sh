@@ -55,6 +55,19 @@ SA="--cells-per-chord 32 --levels 2 --domain 6 --sponge 1 --alpha 8 --t-end 1 --
 "$sa" $SA --out sa_full.h5 && "$sa" $SA --out sa_part.h5 --stop-at 0.4 2>/dev/null \
   && "$sa" $SA --out sa_part.h5 --restart sa_part.checkpoint.h5 && same sa_full.h5 sa_part.h5 || fail "static_airfoil restart"
 
+# A stop between output samples (cylinder samples every 1 D/U, stops at 1.3), and a
+# SIGTERM while case_a settles at alpha0 before t = 0: checkpoints there, and the restarts
+# equal the uninterrupted runs.
+CY2="--cells-per-diameter 10 --t-end 3 --sample-every 1 --quiet --threads 1"
+"$cy" $CY2 --out cy2_full.h5 && "$cy" $CY2 --out cy2.h5 --stop-at 1.3 2>stop2.txt && [ -f cy2.checkpoint.h5 ] \
+  && "$cy" $CY2 --out cy2.h5 --restart cy2.checkpoint.h5 && same cy2_full.h5 cy2.h5 || fail "cylinder stop between samples"
+CA2="--preset quick --t-settle 2 --t-end 0.3 --t-warm 0.1 --threads 1 --quiet"
+"$ca" $CA2 --out st_full.h5 || fail "case_a settle run"
+"$ca" $CA2 --out st.h5 2>st.txt & pid=$!
+sleep 1.5; kill -TERM $pid; wait $pid; rc=$?
+{ [ $rc -eq 143 ] && grep -q "at t = -" st.txt; } || fail "SIGTERM while settling: rc $rc, $(cat st.txt)"
+"$ca" $CA2 --out st.h5 --restart st.checkpoint.h5 && same st_full.h5 st.h5 || fail "restart from the settling phase"
+
 # 2. Killed with SIGKILL in the middle of its output (a long run writing samples every 64
 # steps): the file opens in h5py and the postproc script, and a restart from the last
 # periodic checkpoint (older than the file's last samples) equals the uninterrupted run.
@@ -135,7 +148,10 @@ refused --restart "$tg" ${TG/--n 96/--n 64} --out c.h5 --restart good.h5  # anot
 refused --restart "$tg" $TG --re 200 --out c.h5 --restart good.h5
 refused --restart "$ca" $CA --out a.h5 --restart good.h5                  # another case
 refused --out "$tg" $TG --out a_full.h5 --restart good.h5                 # the run file of another run
-refused --t-end "$tg" ${TG/--t-end 0.4/--t-end 0.05} --out c.h5 --restart good.h5
+refused --restart "$tg" ${TG/--t-end 0.4/--t-end 0.8} --out c.h5 --restart good.h5  # --t-end is configuration
+refused --stop-at "$tg" $TG --out c.h5 --stop-at 0.1 --restart good.h5    # the checkpoint is there already
+refused --checkpoint "$tg" $TG --out c.h5 --checkpoint ./c.h5             # the run file, spelled otherwise
+refused --checkpoint "$tg" $TG --out r.h5.tmp --checkpoint r.h5           # its partial file would be the run file
 refused --stop-at "$tg" $TG --out c.h5 --stop-at 0.5
 refused --checkpoint "$tg" $TG --out c.h5 --checkpoint c.h5
 refused --out "$tg" $TG --out /proc/lbstall.h5

@@ -1,7 +1,9 @@
 // lbm/io: implementation of the HDF5 wrapper and the XDMF sidecar (see hdf5_file.hpp).
 #include "lbm/io/hdf5_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -395,6 +397,29 @@ void H5File::truncate(const std::string& path, std::size_t n) {
 void H5File::remove(const std::string& path) {
   silence_hdf5_errors();
   if (H5Ldelete(id_, path.c_str(), H5P_DEFAULT) < 0) fail("remove", path, filename_);
+}
+
+void H5File::remove_attribute(const std::string& object, const std::string& name) {
+  silence_hdf5_errors();
+  if (!path_exists(id_, object)) return;
+  const htri_t present = H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT);
+  if (present > 0 && H5Adelete_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) < 0)
+    fail("remove attribute", object + "@" + name, filename_);
+}
+
+void H5File::sync() {
+  flush();
+  const int fd = ::open(filename_.c_str(), O_RDONLY);
+  const bool ok = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!ok) fail("sync", "/", filename_);
+}
+
+void H5File::close() {
+  silence_hdf5_errors();
+  const hid_t id = id_;
+  id_ = -1;
+  if (id >= 0 && H5Fclose(id) < 0) fail("close", "/", filename_);
 }
 
 void H5File::flush() {

@@ -64,8 +64,14 @@ class H5File {
   // Shortens an appendable 1-D dataset to its first n values (n <= its length).
   void truncate(const std::string& path, std::size_t n);
   void remove(const std::string& path);
+  void remove_attribute(const std::string& object, const std::string& name);  // no-op if missing
 
   void flush();
+  // flush() and then the operating system's buffers to the disk (fsync): what a checkpoint
+  // written next may rely on after a power loss.
+  void sync();
+  // Closes now, throwing if the last writes fail (the destructor cannot report them).
+  void close();
 
  private:
   std::string filename_;
