@@ -480,3 +480,40 @@ TEST(Controller, BadParametersNameTheirFlag) {
   a.resume_epsilon = 0;
   EXPECT_NO_THROW(Controller(a, PrescribedMotion(case_a_motion())));
 }
+
+TEST(Controller, SavedAndLoadedMidResumptionContinuesBitwise) {
+  // A checkpoint (cases/checkpoint.hpp) of the controller while it resumes, loaded into a
+  // fresh controller of the same parameters: the two then command bitwise the same alpha,
+  // alpha_dot, alpha_ddot, states and events through the re-arm and the second trigger
+  // (the Case B scenario of the test above).
+  const PrescribedMotion motion(case_a_motion());
+  const ControllerParams p = case_b_control(ControlMode::lesp);
+  const auto x = [](int i) { return i < 1500 ? PeakThenFall{300, 0.0007}(i) : 0.5 * PeakThenFall{2000, 0.0007}(i); };
+  const double dt = 0.01;
+  Controller a(p, motion);
+  int i = 0;
+  for (; a.state() != ControlState::resuming || i < 900; ++i) a.step(i * dt, x(i), x(i));
+  lbstall::io::StateWriter w;
+  a.save_state(w);
+  Controller b(p, motion);
+  lbstall::io::StateReader r(w.bytes());
+  b.load_state(r);
+  r.finish();
+  for (; i <= 2200; ++i) {
+    const PitchState pa = a.step(i * dt, x(i), x(i)), pb = b.step(i * dt, x(i), x(i));
+    ASSERT_EQ(pa.alpha, pb.alpha) << i;
+    ASSERT_EQ(pa.alpha_dot, pb.alpha_dot) << i;
+    ASSERT_EQ(pa.alpha_ddot, pb.alpha_ddot) << i;
+    ASSERT_EQ(a.state(), b.state()) << i;
+    ASSERT_EQ(a.sigma_lesp(), b.sigma_lesp()) << i;
+  }
+  ASSERT_EQ(a.events().size(), 2u);
+  ASSERT_EQ(b.events().size(), 2u);
+  EXPECT_EQ(a.events()[1].t_trigger, b.events()[1].t_trigger);
+  // A damaged image is refused, not loaded.
+  std::vector<unsigned char> bad = w.bytes();
+  bad.resize(bad.size() / 2);
+  lbstall::io::StateReader short_reader(bad);
+  Controller c(p, motion);
+  EXPECT_THROW(c.load_state(short_reader), lbstall::io::StateError);
+}

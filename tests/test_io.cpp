@@ -2,6 +2,7 @@
 // HDF5 C API (so the check does not trust the wrapper) and compares values bit for bit;
 // no tolerance is needed because float64 goes to disk and back without conversion.
 #include "lbm/io/hdf5_file.hpp"
+#include "lbm/io/state.hpp"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -266,4 +267,82 @@ TEST_F(IoTest, XdmfReferencesGridsTimesAndDatasets) {
   EXPECT_EQ(text.find("2DCoRectMesh"), std::string::npos) << text;
   EXPECT_EQ(text.find(dir_.string()), std::string::npos) << "absolute path leaked into the XDMF file";
   EXPECT_FALSE(fs::exists(xmf.string() + ".tmp"));
+}
+
+TEST_F(IoTest, ReopensReadsBackTruncatesAndRemovesForRestarts) {
+  // What a restart does to a run file (cases/checkpoint.cpp resume_run_file): reopen it,
+  // read attributes and series back, cut a series, remove groups and attributes, append.
+  const fs::path file = dir_ / "run.h5";
+  {
+    H5File f(file.string());
+    for (int k = 0; k < 5; ++k) f.append("/timeseries/t", 0.5 * k);
+    f.set_attribute("/", "configuration", std::string("--n 8\n"));
+    f.set_attribute("/", "diverged_at", 1.25);
+    f.write_bytes("/state", {1, 2, 255});
+    f.create_group("/snapshots/000003");
+  }
+  H5File f(file.string(), H5File::Mode::append);
+  std::string config;
+  double t = 0;
+  std::int64_t missing = 0;
+  EXPECT_TRUE(f.get_attribute("/", "configuration", config));
+  EXPECT_EQ(config, "--n 8\n");
+  EXPECT_TRUE(f.get_attribute("/", "diverged_at", t));
+  EXPECT_EQ(t, 1.25);
+  EXPECT_FALSE(f.get_attribute("/", "nothing", missing));
+  EXPECT_THROW(f.get_attribute("/", "configuration", t), std::runtime_error);  // a string, not a number
+  EXPECT_EQ(f.read_bytes("/state"), (std::vector<unsigned char>{1, 2, 255}));
+  EXPECT_THROW(f.read("/state"), std::runtime_error);  // bytes, not float64
+  f.truncate("/timeseries/t", 3);
+  EXPECT_THROW(f.truncate("/timeseries/t", 4), std::runtime_error);
+  f.append("/timeseries/t", 9.0);
+  EXPECT_EQ(f.read("/timeseries/t"), (std::vector<double>{0, 0.5, 1.0, 9.0}));
+  EXPECT_EQ(f.children("/snapshots"), std::vector<std::string>{"000003"});
+  f.remove("/snapshots/000003");
+  f.remove_attribute("/", "diverged_at");
+  f.remove_attribute("/", "diverged_at");  // a no-op when missing
+  EXPECT_FALSE(f.exists("/snapshots/000003"));
+  EXPECT_FALSE(f.get_attribute("/", "diverged_at", t));
+  f.close();
+  EXPECT_THROW(H5File((dir_ / "none.h5").string(), H5File::Mode::read), std::runtime_error);
+}
+
+TEST(StateImage, RoundTripsAndRefusesTruncatedOrForeignImages) {
+  lbstall::io::StateWriter w;
+  w.section("part");
+  w.put(std::int32_t(7));
+  w.put(std::vector<double>{1.5, -2});
+  w.put(std::string("text"));
+  lbstall::io::StateReader r(w.bytes());
+  r.section("part");
+  EXPECT_EQ(r.get<std::int32_t>(), 7);
+  std::vector<double> v;
+  r.get(v);
+  EXPECT_EQ(v, (std::vector<double>{1.5, -2}));
+  EXPECT_EQ(r.get<std::string>(), "text");
+  EXPECT_NO_THROW(r.finish());
+  // Another section name, a cut image, a length prefix larger than the image, leftovers.
+  lbstall::io::StateReader other(w.bytes());
+  EXPECT_THROW(other.section("grid"), lbstall::io::StateError);
+  for (std::size_t cut = 0; cut < w.bytes().size(); ++cut) {
+    lbstall::io::StateReader c(w.bytes().data(), cut);
+    EXPECT_THROW(
+        {
+          c.section("part");
+          c.get<std::int32_t>();
+          std::vector<double> x;
+          c.get(x);
+          c.get<std::string>();
+        },
+        lbstall::io::StateError)
+        << cut;
+  }
+  lbstall::io::StateWriter huge;
+  huge.put(std::uint64_t(1) << 60);
+  lbstall::io::StateReader h(huge.bytes());
+  std::vector<double> x;
+  EXPECT_THROW(h.get(x), lbstall::io::StateError);  // refused before any allocation
+  lbstall::io::StateReader left(w.bytes());
+  left.section("part");
+  EXPECT_THROW(left.finish(), lbstall::io::StateError);
 }
