@@ -23,9 +23,6 @@
 #include <numbers>
 #include <string>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "cases/body_flow.hpp"
 #include "cases/checkpoint.hpp"
@@ -36,7 +33,7 @@ using namespace lbstall;
 
 namespace {
 
-struct Options {
+struct Options : run::RunFlags {
   std::string setup = "channel";
   std::string motion = "fixed";
   double re = 20;
@@ -55,10 +52,6 @@ struct Options {
   double t_end = 10, sample_every = 0.05;
   double ramp = 2;  // inflow start-up time
   int surface_points = 256;
-  std::string out = "cylinder.h5";
-  int threads = 0;
-  bool quiet = false;
-  run::CheckpointOptions checkpoint;
 };
 
 template <typename T>
@@ -170,6 +163,7 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
 
 int main(int argc, char** argv) {
   Options o;
+  o.out = "cylinder.h5";
   cli::Parser cli("cylinder",
                   "Flow past a circular cylinder, fixed, rotating or oscillating in-line: the Schäfer-Turek\n"
                   "channel benchmark or an unconfined cylinder. Writes /timeseries (t, cd, cl, and dp in\n"
@@ -201,10 +195,7 @@ int main(int argc, char** argv) {
   cli.option("ramp", o.ramp, "channel: start-up time of the inflow, in D/U (>= 0; sin^2 ramp; unconfined runs start from uniform flow)");
   cli.option("sample-every", o.sample_every, "time-series interval in D/U (> 0)");
   cli.option("surface-points", o.surface_points, "surface sample points (uniform in angle), >= 16");
-  cli.option("out", o.out, "output HDF5 file");
-  cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
-  cli.flag("quiet", o.quiet, "no progress line");
-  o.checkpoint.add_flags(cli, "D/U");
+  o.add_run_flags(cli, "D/U");
   cli.parse(argc, argv);
 
   const bool channel = o.setup == "channel";
@@ -258,11 +249,7 @@ int main(int argc, char** argv) {
   if (!(o.ramp >= 0 && o.ramp <= 1e6)) cli.fail("--ramp", "must be in [0, 1e6]");
   if (channel && !(o.ramp < o.t_end)) cli.fail("--ramp", "must be shorter than the run (--t-end)");
   if (o.surface_points < 16 || o.surface_points > 100000) cli.fail("--surface-points", "must be in [16, 100000]");
-  if (o.threads < 0) cli.fail("--threads", "must be >= 0");
-  o.checkpoint.check(cli, o.t_end, o.out);
-#ifdef _OPENMP
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-#endif
+  o.check_run_flags(cli, o.t_end);
 
   const double D = o.cells_per_diameter, U = o.u_lattice;
   double tau = 0;

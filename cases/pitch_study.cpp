@@ -8,9 +8,6 @@
 #include <string>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "cases/body_flow.hpp"
 #include "cases/checkpoint.hpp"
@@ -21,7 +18,7 @@
 namespace lbstall::study {
 namespace {
 
-struct Options {
+struct Options : run::RunFlags {
   std::string control = "none";
   std::string preset = "default";
   int cells_per_chord = 0, levels = 0;  // 0: the preset's
@@ -35,10 +32,6 @@ struct Options {
   double sensor_filter = 0.2;  // time constant of the causal filter the trackers see
   bodyflow::SensorOptions sensors;
   std::string snapshot_alphas, snapshot_times;  // comma-separated lists
-  std::string out;
-  int threads = 0;
-  bool quiet = false;
-  run::CheckpointOptions checkpoint;
 };
 
 // Resolution presets: finest cells per chord and levels (the coarsest then has 8 cells per
@@ -288,10 +281,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   cli.option("snapshot-alphas", o.snapshot_alphas, "also snapshot when alpha first rises past each of these angles (deg, comma-separated)");
   cli.option("snapshot-times", o.snapshot_times, "also snapshot at these times (c/U, comma-separated)");
   o.sensors.add_flags(cli);
-  cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
-  cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
-  cli.flag("quiet", o.quiet, "no progress line");
-  o.checkpoint.add_flags(cli, "c/U");
+  o.add_run_flags(cli, "c/U");
   cli.parse(argc, argv);
 
   const Preset* preset = nullptr;
@@ -315,14 +305,10 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
-  if (o.threads < 0) cli.fail("--threads", "must be >= 0");
-  o.checkpoint.check(cli, o.t_end, o.out);
+  o.check_run_flags(cli, o.t_end);
   std::vector<double> snap_alphas, snap_times;
   if (!parse_list(o.snapshot_alphas, snap_alphas)) cli.fail("--snapshot-alphas", "must be numbers separated by commas");
   if (!parse_list(o.snapshot_times, snap_times)) cli.fail("--snapshot-times", "must be numbers separated by commas");
-#ifdef _OPENMP
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-#endif
   try {
     ctl.mode = control::parse_control_mode(o.control);
   } catch (const std::invalid_argument& e) {

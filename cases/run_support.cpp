@@ -10,7 +10,28 @@
 #include <fstream>
 #include <iostream>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace lbstall::run {
+
+void RunFlags::add_run_flags(cli::Parser& cli, const char* time_unit) {
+  cli.option("out", out, "output HDF5 file (an .xmf sidecar beside it lists its snapshots for ParaView)");
+  cli.option("threads", threads, "OpenMP threads (0 = all cores)");
+  cli.flag("quiet", quiet, "no progress line");
+  checkpoint.add_flags(cli, time_unit);
+}
+
+void RunFlags::check_run_flags(const cli::Parser& cli, double t_end) {
+  if (threads < 0 || threads > 4096) cli.fail("--threads", "must be in [0, 4096]");
+  checkpoint.check(cli, t_end, out);
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#else
+  if (threads > 1) cli.fail("--threads", "this build has no OpenMP (LBSTALL_OPENMP=OFF)");
+#endif
+}
 
 const char* code_version() { return LBSTALL_VERSION_STRING; }
 

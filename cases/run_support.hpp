@@ -8,10 +8,24 @@
 #include <memory>
 #include <string>
 
+#include "cases/checkpoint.hpp"
 #include "cases/cli.hpp"
 #include "lbm/io/hdf5_file.hpp"
 
 namespace lbstall::run {
+
+// The flags every case binary has: its run file, threads, progress and checkpoints. A
+// case's Options derive from it.
+struct RunFlags {
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+  CheckpointOptions checkpoint;
+  void add_run_flags(cli::Parser& cli, const char* time_unit);
+  // Checks them against the run's end time (exit 2 naming the flag) and sets the OpenMP
+  // thread count.
+  void check_run_flags(const cli::Parser& cli, double t_end);
+};
 
 // The code version compiled in (project version + git describe).
 const char* code_version();

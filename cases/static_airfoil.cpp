@@ -12,9 +12,6 @@
 #include <numbers>
 #include <string>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "cases/body_flow.hpp"
 #include "cases/checkpoint.hpp"
@@ -26,7 +23,7 @@ using namespace lbstall;
 
 namespace {
 
-struct Options {
+struct Options : run::RunFlags {
   std::string naca = "0012";
   double alpha = 5;  // degrees
   double re = 1000, ma = 0.1;
@@ -40,10 +37,6 @@ struct Options {
   std::string real = LBSTALL_DEFAULT_REAL;
   double t_end = 20, sample_every = 0.02, snapshot_every = 0;
   bodyflow::SensorOptions sensors;
-  std::string out = "static_airfoil.h5";
-  int threads = 0;
-  bool quiet = false;
-  run::CheckpointOptions checkpoint;
 };
 
 template <typename T>
@@ -136,6 +129,7 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
 
 int main(int argc, char** argv) {
   Options o;
+  o.out = "static_airfoil.h5";
   cli::Parser cli("static_airfoil",
                   "A NACA 4-digit airfoil at a fixed angle of attack in a free stream, on nested refined\n"
                   "levels with a far field (velocity inflow, pressure outflow, sponges). Writes /timeseries\n"
@@ -158,10 +152,7 @@ int main(int argc, char** argv) {
   cli.option("sample-every", o.sample_every, "time-series interval in c/U (> 0)");
   cli.option("snapshot-every", o.snapshot_every, "snapshot and surface interval in c/U (0: the last only)");
   o.sensors.add_flags(cli);
-  cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
-  cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
-  cli.flag("quiet", o.quiet, "no progress line");
-  o.checkpoint.add_flags(cli, "c/U");
+  o.add_run_flags(cli, "c/U");
   cli.parse(argc, argv);
 
   if (!(std::abs(o.alpha) < 90)) cli.fail("--alpha", "must be in (-90, 90) degrees");
@@ -182,11 +173,7 @@ int main(int argc, char** argv) {
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
-  if (o.threads < 0) cli.fail("--threads", "must be >= 0");
-  o.checkpoint.check(cli, o.t_end, o.out);
-#ifdef _OPENMP
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-#endif
+  o.check_run_flags(cli, o.t_end);
 
   bodyflow::AirfoilSpec spec;
   spec.naca = o.naca;

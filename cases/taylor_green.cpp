@@ -3,9 +3,6 @@
 // kinetic energy and the L2 velocity error against the analytic solution over time, and
 // field snapshots with an XDMF sidecar. Units in the file: lengths in the box side L,
 // velocities in U, time in L/U.
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -25,13 +22,10 @@ using namespace lbstall;
 
 namespace {
 
-struct Options {
+struct Options : run::RunFlags {
   int n = 128;
   double re = 100, ma = 0.1, tau = 0, t_end = 1, sample_every = 0.01, snapshot_every = 0.25;
-  std::string collision = "bgk", real = LBSTALL_DEFAULT_REAL, out = "taylor_green.h5";
-  int threads = 0;
-  bool quiet = false;
-  run::CheckpointOptions checkpoint;
+  std::string collision = "bgk", real = LBSTALL_DEFAULT_REAL;
 };
 
 template <typename T>
@@ -164,6 +158,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
 
 int main(int argc, char** argv) {
   Options o;
+  o.out = "taylor_green.h5";
   cli::Parser cli("taylor_green",
                   "Decaying Taylor-Green vortex on an N x N periodic D2Q9 lattice; writes energy and\n"
                   "L2 error vs the analytic solution (/timeseries) and field snapshots to HDF5 + XDMF.\n"
@@ -177,10 +172,7 @@ int main(int argc, char** argv) {
   cli.option("t-end", o.t_end, "end time in L/U (> 0)");
   cli.option("sample-every", o.sample_every, "time-series interval in L/U (> 0)");
   cli.option("snapshot-every", o.snapshot_every, "field-snapshot interval in L/U (0 or longer than the run: first and last only)");
-  cli.option("out", o.out, "output HDF5 file (an .xmf sidecar is written beside it)");
-  cli.option("threads", o.threads, "OpenMP threads (0 = all cores)");
-  cli.flag("quiet", o.quiet, "no progress line");
-  o.checkpoint.add_flags(cli, "L/U");
+  o.add_run_flags(cli, "L/U");
   cli.parse(argc, argv);
 
   if (o.n < 8) cli.fail("--n", "must be at least 8, got " + std::to_string(o.n));
@@ -211,13 +203,7 @@ int main(int argc, char** argv) {
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   // Longer than the run: the first and the last snapshot only, as 0.
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= 1e9)) cli.fail("--snapshot-every", "must be in [0, 1e9]");
-  if (o.threads < 0) cli.fail("--threads", "must be >= 0");
-  o.checkpoint.check(cli, o.t_end, o.out);
-#ifdef _OPENMP
-  if (o.threads > 0) omp_set_num_threads(o.threads);
-#else
-  if (o.threads > 1) cli.fail("--threads", "this build has no OpenMP (LBSTALL_OPENMP=OFF)");
-#endif
+  o.check_run_flags(cli, o.t_end);
 
   return run::guarded("taylor_green", [&] {
     return o.real == "float" ? run<float>(o, cli, kind, tau) : run<double>(o, cli, kind, tau);
