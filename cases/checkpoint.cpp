@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -111,10 +112,17 @@ std::string configuration(const cli::Parser& cli) {
   return text;
 }
 
+namespace {
+// A positive time in loop steps (at least one), 0 for 0 (never).
+long loop_steps(double t, double steps_per_unit_time) {
+  return t > 0 ? std::max(1L, std::lround(std::min(t * steps_per_unit_time, 1e15))) : 0L;
+}
+}  // namespace
+
 Checkpointer::Checkpointer(const CheckpointOptions& o, std::string program, std::string configuration,
-                           long steps_per_checkpoint, long stop_step)
+                           double steps_per_unit_time)
     : o_(o), program_(std::move(program)), configuration_(std::move(configuration)), file_(o.path),
-      every_(steps_per_checkpoint), stop_step_(stop_step) {}
+      every_(loop_steps(o.every, steps_per_unit_time)), stop_step_(loop_steps(o.stop_at, steps_per_unit_time)) {}
 
 void Checkpointer::check_resume(const cli::Parser& cli, long k, long last) const {
   if (k >= last) cli.fail("--t-end", "the checkpoint is at its end already: nothing left to run");

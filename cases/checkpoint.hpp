@@ -44,9 +44,10 @@ std::string configuration(const cli::Parser& cli);
 // What a case's loop calls: when to checkpoint, the signal flag, writing and reading.
 class Checkpointer {
  public:
-  // steps_per_checkpoint, stop_step: in the loop's steps (0: never).
+  // steps_per_unit_time: the loop's steps per unit of simulated time (coarsest steps for
+  // refined grids), which turns --checkpoint-every and --stop-at into loop steps.
   Checkpointer(const CheckpointOptions& o, std::string program, std::string configuration,
-               long steps_per_checkpoint, long stop_step);
+               double steps_per_unit_time);
 
   // After step k of the loop: true if a checkpoint is due (interval, --stop-at, or a
   // signal arrived).

@@ -66,10 +66,8 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
   const int per = flow->fine_steps_per_advance();
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
-  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, "cylinder", config, coarse_steps(o.checkpoint.every),
-                                coarse_steps(o.checkpoint.stop_at));
+  run::Checkpointer checkpoints(o.checkpoint, "cylinder", config, steps_per_t / per);
   // What a checkpoint holds: the flow and the loop's position (the run file holds only
   // time series until the end).
   long k0 = 0;

@@ -84,10 +84,8 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
-  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, program, config, coarse_steps(o.checkpoint.every),
-                                coarse_steps(o.checkpoint.stop_at));
+  run::Checkpointer checkpoints(o.checkpoint, program, config, steps_per_t / per);
   // The time loop's own state, with the flow, the controller and the snapshot list what
   // a checkpoint holds. Loop steps k = -settle + 1 ... 0 settle the flow at alpha0, k = 1
   // ... total are the run (t = k per / steps_per_t); k0 is the last step done.

@@ -47,10 +47,8 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
-  auto coarse_steps = [&](double t) { return t > 0 ? std::max<long>(1, std::lround(t * steps_per_t / per)) : 0L; };
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, coarse_steps(o.checkpoint.every),
-                                coarse_steps(o.checkpoint.stop_at));
+  run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, steps_per_t / per);
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
   bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, flow->body().pose().pivot);

@@ -58,9 +58,7 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
   taylor_green::Errors last{};
   const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
   const std::string config = run::configuration(cli);
-  const long per_checkpoint = o.checkpoint.every > 0 ? std::max(1L, std::lround(std::min(o.checkpoint.every * steps_per_t, 1e15))) : 0;
-  const long stop_step = o.checkpoint.stop_at > 0 ? std::max(1L, std::lround(o.checkpoint.stop_at * steps_per_t)) : 0;
-  run::Checkpointer checkpoints(o.checkpoint, "taylor_green", config, per_checkpoint, stop_step);
+  run::Checkpointer checkpoints(o.checkpoint, "taylor_green", config, steps_per_t);
   // What a checkpoint holds: the lattice, the loop's position, what the run file holds.
   auto save = [&](io::StateWriter& w, long step) {
     w.section("taylor_green");
