@@ -135,7 +135,7 @@ WallState reconstruct_wall(const Block<T>& b, const WallBoundary<T>& wall, const
   WallState w;
   w.x = xw[0];
   w.y = xw[1];
-  const double R = kFitRadius, Rp = kPressureFitRadius, Rmax = std::max(R, Rp);
+  const double R = kFitRadius, Rp = kPressureFitRadius, Rmax = std::max(R, Rp), fade = wall.walls().fade;
   // Local frame: tau along the wall, nu = (x - x_w).n into the fluid; lengths per R.
   const geometry::Vec2 t{-n[1], n[0]};
   // The wall near x_w as a polyline (x_w and the further wall points, in order along t):
@@ -165,9 +165,14 @@ WallState reconstruct_wall(const Block<T>& b, const WallBoundary<T>& wall, const
       // Weights vanish smoothly as the cell nears the wall (see the header): a cell that
       // turns fluid or solid does so with zero weight, and so does a cell across a thin
       // part of the body (the trailing edge), whose signed distance to this side is < 0.
+      // Cells a moving wall fades out of the flow (Walls::fade) are out of the pressure fit
+      // too: their density no longer feeds their neighbours (with them in, the pressure
+      // drag of a translating cylinder was 23% above the fit without fading, without them
+      // 2%). Their velocities stay in the velocity fit (leaving them out changed the
+      // friction by 1%, tests/test_moving_body.cpp).
       const double d = signed_wall_distance(line, n, {double(x), double(y)});
       const double wu = wru * smooth_step((d - kVelocityRamp[0]) / (kVelocityRamp[1] - kVelocityRamp[0]));
-      const double wp = wrp * smooth_step((d - kPressureRamp[0]) / (kPressureRamp[1] - kPressureRamp[0]));
+      const double wp = wrp * smooth_step((d - fade - kPressureRamp[0]) / (kPressureRamp[1] - kPressureRamp[0]));
       if (wu <= 0 && wp <= 0) continue;
       T g[d2q9::Q];
       b.load(x, y, g);

@@ -73,45 +73,118 @@ void momentum(const T (&g)[d2q9::Q], double& jx, double& jy) {
   }
 }
 
+// The population that returns to node (x, y) from the wall at (x, y) + q c_i (Bouzidi et
+// al. 2001 with the moving-wall term, as in the notes of wall.hpp), and what it needs for
+// the momentum exchange. `fluid_behind` tells whether (x, y) - c_i is fluid (for q < 1/2).
+struct Bounce {
+  double back = 0, out = 0;  // returning f_opp(i)(x, t+1) and departing f*_i(x), shifted
+  geometry::Vec2 uw{0, 0};   // wall velocity at the cut
+};
+
+template <typename T>
+Bounce bounce(const Block<T>& b, const Walls& walls, int x, int y, int i, double q, bool fluid_behind) {
+  using namespace d2q9;
+  double rho = 1;
+  for (int j = 0; j < Q; ++j) rho += double(b.post_collision(x, y, j));
+  Bounce r;
+  r.uw = walls.velocity(x + q * cx[i], y + q * cy[i]);
+  const double moving = 2 * w[i] * rho * (cx[i] * r.uw[0] + cy[i] * r.uw[1]) / cs2;
+  r.out = double(b.post_collision(x, y, i));
+  if (q < 0.5)
+    r.back = fluid_behind ? 2 * q * r.out + (1 - 2 * q) * double(b.post_collision(x - cx[i], y - cy[i], i)) - moving
+                          : r.out - moving;
+  else
+    r.back = (r.out + (2 * q - 1) * double(b.post_collision(x, y, opposite[i])) - moving) / (2 * q);
+  return r;
+}
+
+// The gradient of the walls' level function at a node (central differences over one cell).
+geometry::Vec2 level_gradient(const Walls& walls, int x, int y) {
+  return {walls.level(x + 0.5, y) - walls.level(x - 0.5, y), walls.level(x, y + 0.5) - walls.level(x, y - 0.5)};
+}
+
 }  // namespace
 
 template <typename T>
 void WallBoundary<T>::bounce_back(Block<T>& b) {
   using namespace d2q9;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(links_.size());
+  const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(fade_links_.size());
   returning_.resize(links_.size());
-  std::vector<double> fx(links_.size()), fy(links_.size());
+  fade_returning_.resize(fade_links_.size());
+  std::vector<double> fx(links_.size() + fade_links_.size()), fy(fx.size());
   // All returning populations are computed before any is written: reads and writes of
   // different links may touch the same slots (see block.hpp on what lies where).
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const links::Link& L = links_[k];
-    const int i = L.i, o = opposite[i];
-    const double q = L.q;
-    double rho = 1;
-    for (int j = 0; j < Q; ++j) rho += double(b.post_collision(L.x, L.y, j));
-    const double wx = L.x + q * cx[i], wy = L.y + q * cy[i];
-    const geometry::Vec2 uw = walls_.velocity(wx, wy);
-    const double moving = 2 * w[i] * rho * (cx[i] * uw[0] + cy[i] * uw[1]) / cs2;
-    const double out = double(b.post_collision(L.x, L.y, i));
-    double back;
-    if (q < 0.5) {
-      const int bx = L.x - cx[i], by = L.y - cy[i];
-      back = fluid(bx, by) ? 2 * q * out + (1 - 2 * q) * double(b.post_collision(bx, by, i)) - moving : out - moving;
-    } else {
-      back = (out + (2 * q - 1) * double(b.post_collision(L.x, L.y, o)) - moving) / (2 * q);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const links::Link& L = links_[k];
+      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, fluid(L.x - cx[L.i], L.y - cy[L.i]));
+      returning_[k] = static_cast<T>(r.back);
+      // Populations are stored shifted (g = f - w); momentum needs the full f (w_i = w_opp(i)).
+      const double f_out = r.out + w[L.i], f_in = double(returning_[k]) + w[L.i];
+      fx[k] = (cx[L.i] - r.uw[0]) * f_out + (cx[L.i] + r.uw[0]) * f_in;
+      fy[k] = (cy[L.i] - r.uw[1]) * f_out + (cy[L.i] + r.uw[1]) * f_in;
     }
-    returning_[k] = static_cast<T>(back);
-    // Populations are stored shifted (g = f - w); momentum needs the full f (w_i = w_opp(i)).
-    const double f_out = out + w[i], f_in = double(returning_[k]) + w[i];
-    fx[k] = (cx[i] - uw[0]) * f_out + (cx[i] + uw[0]) * f_in;
-    fy[k] = (cy[i] - uw[1]) * f_out + (cy[i] + uw[1]) * f_in;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t k = 0; k < nf; ++k) {
+      const links::Link& L = fade_links_[k];
+      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, true);
+      const double streamed = double(b.incoming(L.x, L.y, opposite[L.i])), a = fade_weight_[k];
+      fade_returning_[k] = static_cast<T>((1 - a) * streamed + a * r.back);
+      // What the blend adds to the fluid's momentum, the wall loses (the shift cancels).
+      const double added = double(fade_returning_[k]) - streamed;
+      fx[n + k] = (cx[L.i] + r.uw[0]) * added;
+      fy[n + k] = (cy[L.i] + r.uw[1]) * added;
+    }
   }
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const links::Link& L = links_[k];
     b.incoming(L.x, L.y, opposite[L.i]) = returning_[k];
     const int p = link_part_[k];
     add_load(exchange_.loads[p], walls_.moment_centers[p], L.x + L.q * cx[L.i], L.y + L.q * cy[L.i], fx[k], fy[k]);
+  }
+  for (std::ptrdiff_t k = 0; k < nf; ++k) {
+    const links::Link& L = fade_links_[k];
+    b.incoming(L.x, L.y, opposite[L.i]) = fade_returning_[k];
+    const int p = fade_part_[k];
+    add_load(exchange_.loads[p], walls_.moment_centers[p], L.x + L.q * cx[L.i], L.y + L.q * cy[L.i], fx[n + k],
+             fy[n + k]);
+  }
+}
+
+template <typename T>
+void WallBoundary<T>::build_fade_links(const Walls& walls) {
+  fade_links_.clear();
+  fade_weight_.clear();
+  fade_part_.clear();
+  if (!(walls.fade > 0)) return;
+  // Only a cell with links can be closer than half a cell to the wall (its axis neighbour
+  // nearest the wall's normal is then across it), hence fade <= 1/2 (classify checks).
+  // Links of one cell are consecutive.
+  for (std::size_t k = 0; k < links_.size();) {
+    const int x = links_[k].x, y = links_[k].y;
+    double own_q[d2q9::Q] = {};
+    for (; k < links_.size() && links_[k].x == x && links_[k].y == y; ++k) own_q[links_[k].i] = links_[k].q;
+    const geometry::Vec2 g = level_gradient(walls, x, y);
+    const double gn = std::hypot(g[0], g[1]);
+    if (!(gn > 0)) continue;
+    const double d = phi_[static_cast<std::size_t>(y) * nx_ + x] / gn;  // distance to the wall (cells)
+    if (!(d < walls.fade)) continue;
+    const double s = 1 - d / walls.fade, weight = s * s * (3 - 2 * s);
+    for (int i = 1; i < d2q9::Q; ++i) {
+      const int fx = x - d2q9::cx[i], fy = y - d2q9::cy[i];
+      if (!fluid(fx, fy)) continue;
+      // Beyond the fading cell the ray meets the wall at its own cut, else (a ray along
+      // the wall) where it meets the wall's tangent line, at most one link further.
+      const double approach = -(d2q9::cx[i] * g[0] + d2q9::cy[i] * g[1]) / gn;
+      const double beyond = own_q[i] > 0 ? own_q[i] : approach > d ? d / approach : 1.0;
+      const double q = 1 + beyond;
+      fade_links_.push_back({fx, fy, static_cast<std::uint8_t>(i), q});
+      fade_weight_.push_back(weight);
+      fade_part_.push_back(part_of(walls, fx + q * d2q9::cx[i], fy + q * d2q9::cy[i]));
+    }
   }
 }
 
@@ -153,6 +226,7 @@ double WallBoundary<T>::phi(const Walls& walls, int x, int y) {
 template <typename T>
 void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
   const bool first = b == nullptr;
+  if (!(walls.fade >= 0 && walls.fade <= 0.5)) throw std::invalid_argument("Walls: fade must be in [0, 1/2] cells");
   // Nodes that may change tag. A body that moves less than half a cell per step can only
   // change cells within two cells of its last links (band_); otherwise, or on the first
   // placement, every node of the walls' box grown by two, and of the previous box.
@@ -252,6 +326,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
     const links::Link& L = links_[k];
     link_part_[k] = part_of(walls, L.x + L.q * d2q9::cx[L.i], L.y + L.q * d2q9::cy[L.i]);
   }
+  build_fade_links(walls);
   rebuild_band();
   box_ = box;
   walls_ = walls;
@@ -304,8 +379,8 @@ void WallBoundary<T>::refill_cell(Block<T>& b, int x, int y, const Walls& walls,
   T g[Q];
   if (refill_ != Refill::none) {
     // Wall normal from the level set (points into the fluid).
-    const double nx = walls.level(x + 0.5, y) - walls.level(x - 0.5, y);
-    const double ny = walls.level(x, y + 0.5) - walls.level(x, y - 0.5);
+    const geometry::Vec2 normal = level_gradient(walls, x, y);
+    const double nx = normal[0], ny = normal[1];
     int best = -1;
     double best_cos = -2, rho_sum = 0;
     int sources = 0;
@@ -360,6 +435,9 @@ void WallBoundary<T>::save_state(io::StateWriter& out) const {
   out.put(tags_);
   out.put(links_);
   out.put(link_part_);
+  out.put(fade_links_);
+  out.put(fade_weight_);
+  out.put(fade_part_);
   out.put(is_fresh_);
   out.put(phi_);
   out.put(phi_stamp_);
@@ -380,6 +458,9 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   in.get_exact(tags_, cells, "the cell tags");
   in.get(links_);
   in.get(link_part_);
+  in.get(fade_links_);
+  in.get(fade_weight_);
+  in.get(fade_part_);
   in.get_exact(is_fresh_, cells, "the fresh-cell marks");
   in.get_exact(phi_, cells, "the level values");
   in.get_exact(phi_stamp_, cells, "the level stamps");
@@ -389,15 +470,18 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   in.get(band_);
   in.get_exact(last_q_, 8 * cells, "the last cuts");
   in.get(box_);
-  if (link_part_.size() != links_.size())
+  if (link_part_.size() != links_.size() || fade_weight_.size() != fade_links_.size() ||
+      fade_part_.size() != fade_links_.size())
     throw io::StateError("state image: inconsistent wall data");
-  for (const links::Link& L : links_)
-    if (L.x < 0 || L.x >= nx_ || L.y < 0 || L.y >= ny_ || L.i < 1 || L.i >= d2q9::Q)
-      throw io::StateError("state image: a wall link outside the block");
+  for (const auto* set : {&links_, &fade_links_})
+    for (const links::Link& L : *set)
+      if (L.x < 0 || L.x >= nx_ || L.y < 0 || L.y >= ny_ || L.i < 1 || L.i >= d2q9::Q)
+        throw io::StateError("state image: a wall link outside the block");
   for (const std::int32_t c : band_)
     if (c < 0 || static_cast<std::size_t>(c) >= phi_.size()) throw io::StateError("state image: a wall cell outside the block");
   walls_ = placed;
   returning_.resize(links_.size());
+  fade_returning_.resize(fade_links_.size());
   exchange_ = StepExchange{};
 }
 

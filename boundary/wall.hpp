@@ -22,6 +22,19 @@
 //      (their new momentum is taken from it), both as in Wen et al. (2014); this part is
 //      reported apart (StepExchange::transfer) so that callers can spread its impulses
 //      (ImpulseSpreader).
+// Fading (Walls::fade > 0). Without it a neighbour y of a cell x_s that the wall is about
+// to cover pulls f_opp(i) streamed from x_s up to the step x_s turns solid, and from then
+// on the bounce-back value of a link of q ~ 1: the two differ by the scheme's own O(dx)
+// near-wall error, and the lattice state next to the wall jumps at every tag change (Case
+// A at 256 cells per chord: the neighbour's density by ~0.7%, the LE sensors by 5-30%). With
+// fading, every fluid cell x_s at a distance d < fade from the wall gives each fluid
+// neighbour y = x_s - c_i the blend
+//   f_opp(i)(y) = (1 - w) f*_opp(i)(x_s) + w B(q_v),   w = smoothstep(1 - d / fade),
+// B the q >= 1/2 bounce-back above for a virtual link from y through x_s to the wall, q_v =
+// 1 + (x_s's own q along c_i, or the distance along c_i to the wall's tangent line) in
+// (1, 2]. As d -> 0, w -> 1 and q_v -> 1: the blend becomes the link y will have once x_s
+// is solid, so the change of tag is continuous. The momentum the blend takes from the
+// fluid goes to the wall: F += w (c_i + u_w)(B - f*_opp(i)(x_s)).
 // Refill (Caiazzo 2008, doi:10.1080/10618560802238275, "equilibrium plus non-equilibrium"
 // of Lallemand & Luo 2003): the fresh cell gets the equilibrium at rho, u extrapolated
 // linearly from the two fluid cells along the lattice direction closest to the wall
@@ -71,6 +84,11 @@ struct Walls {
   // Largest distance (cells) any wall point moves in one step. Below 1/2, a moved wall
   // re-classifies only the cells near its previous links; unknown (the default): the box.
   double max_step_displacement = INFINITY;
+  // Fading (cells; 0: off): a fluid cell closer than this to the wall fades out of its
+  // neighbours' streaming as the wall approaches it, and back in as the wall recedes, so
+  // that a cell changing between solid and fluid does so with no weight (see the notes
+  // above finish_step). Meant for moving walls; a static wall gains nothing from it.
+  double fade = 0;
 };
 
 // Force (lattice momentum per step) and moment (about the part's centre, z component) that
@@ -147,6 +165,7 @@ class WallBoundary {
   void sample(const Walls& walls, const std::vector<std::int32_t>& cells);  // phi_ at cells
   double phi(const Walls& walls, int x, int y);  // cached level value (any cell, ghosts too)
   void rebuild_band();
+  void build_fade_links(const Walls& walls);
   void bounce_back(Block<T>& b);
   void refill_cell(Block<T>& b, int x, int y, const Walls& walls, WallLoad& load, const geometry::Vec2& centre);
 
@@ -155,6 +174,12 @@ class WallBoundary {
   std::vector<CellTag> tags_;
   std::vector<links::Link> links_;
   std::vector<int> link_part_;
+  // Fading links (see the notes above finish_step): fluid node, direction into the fading
+  // cell, q_v in (1, 2], blend weight, part.
+  std::vector<links::Link> fade_links_;
+  std::vector<double> fade_weight_;
+  std::vector<int> fade_part_;
+  std::vector<T> fade_returning_;
   std::vector<T> returning_;  // bounce-back results, written after all are computed
   std::vector<std::uint8_t> is_fresh_;
   // Level values cached per step (valid where phi_stamp_ == stamp_), and the band of cells

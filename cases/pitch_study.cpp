@@ -30,6 +30,7 @@ struct Options : run::RunFlags {
   double t_end = 0, sample_every = 0.01, snapshot_every = 0;
   double t_settle = 4;         // static run at alpha0 before t = 0
   double sensor_filter = 0.2;  // time constant of the causal filter the trackers see
+  double wall_fade = bodyflow::Setup{}.wall_fade;  // cells, boundary::Walls::fade
   bodyflow::SensorOptions sensors;
   std::string snapshot_alphas, snapshot_times;  // comma-separated lists
 };
@@ -276,6 +277,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   cli.option("sample-every", o.sample_every, "time-series interval in c/U (> 0; the controller steps every coarsest step)");
   cli.option("snapshot-every", o.snapshot_every, "field and surface snapshot interval in c/U (0: the last only)");
   cli.option("sensor-filter", o.sensor_filter, "time constant (c/U) of the causal filter between sensors and trackers, >= 0 (0: raw)");
+  cli.option("wall-fade", o.wall_fade, "cells near the moving wall that fade out of (into) the flow before they turn solid (fluid), [0, 0.5] (0: off)");
   cli.option("snapshot-alphas", o.snapshot_alphas, "also snapshot when alpha first rises past each of these angles (deg, comma-separated)");
   cli.option("snapshot-times", o.snapshot_times, "also snapshot at these times (c/U, comma-separated)");
   o.sensors.add_flags(cli);
@@ -300,6 +302,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
   if (!(o.t_settle >= 0 && o.t_settle <= 100)) cli.fail("--t-settle", "must be in [0, 100] c/U");
   if (!(o.sensor_filter >= 0 && o.sensor_filter <= 10)) cli.fail("--sensor-filter", "must be in [0, 10] c/U");
+  if (!(o.wall_fade >= 0 && o.wall_fade <= 0.5)) cli.fail("--wall-fade", "must be in [0, 0.5] cells");
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
@@ -357,6 +360,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   } catch (const std::invalid_argument& e) {
     cli.fail_from(e, "--help");
   }
+  setup.wall_fade = o.wall_fade;
   {
     const double steps = o.t_end * spec.cells_per_chord / bodyflow::lattice_velocity(spec);
     if (steps > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");

@@ -3,8 +3,9 @@
 // 0.5) at Re = 2e5, M = 0.1, 256 cells per chord on the finest level (tau_f - 1/2 = 2.2e-4,
 // six levels), in single precision as the study runs, to t = 8.5 (alpha = 27.4 deg): no
 // NaN, density within (0.5, 2) and the lift finite throughout. With KBC, the airfoil
-// default: measured density in [0.895, 1.006] on the finest level at the end, |cl| up to
-// 2.56. RR diverges here (NaN at t = 1.7, alpha = 7.9 deg): its regularization keeps no
+// default: measured density in [0.902, 1.006] on the finest level at the end, |cl| up to
+// 2.02 (after 4 c/U at rest at alpha0, then the motion), and the sensors' smoothness
+// below. RR diverges here (NaN at t = 1.7, alpha = 7.9 deg): its regularization keeps no
 // entropic stabilisation for the under-resolved shear layers at tau this close to 1/2.
 #include <gtest/gtest.h>
 
@@ -19,21 +20,23 @@
 using namespace lbstall;
 
 TEST(AirfoilStability, CaseAPitchUpAtRe2e5Runs) {
-  const double deg = std::numbers::pi / 180, a0 = 4 * deg, rate = 0.05, tr = 0.5, t_end = 8.5;
+  // As the study runs it (cases/pitch_study.cpp): 4 c/U at rest at alpha0 first, which lets
+  // the start's acoustic waves leave, then the motion from t = 0.
+  const double deg = std::numbers::pi / 180, a0 = 4 * deg, rate = 0.05, tr = 0.5, t_end = 8.5, t_settle = 4;
   bodyflow::AirfoilSpec spec = bodyflow::pitching_study_spec();
   spec.collision = CollisionKind::kbc;
   bodyflow::Setup s = bodyflow::airfoil_setup(spec);
   const double N = spec.cells_per_chord, U = bodyflow::lattice_velocity(spec), steps_per_t = N / U;
   const geometry::Pose start = s.body.pose();
   s.motion = [=](double steps) {
-    const double t = steps / steps_per_t;
+    const double t = std::max(0.0, steps / steps_per_t - t_settle);
     geometry::Pose p = start;
     p.alpha = a0 + rate * tr * std::log(std::cosh(t / tr));
     p.alpha_dot = rate * std::tanh(t / tr) / steps_per_t;  // rad per finest step
     return p;
   };
   bodyflow::BodyFlow<float> flow(s);
-  const long advances = static_cast<long>(t_end * steps_per_t / flow.fine_steps_per_advance());
+  const long advances = static_cast<long>((t_settle + t_end) * steps_per_t / flow.fine_steps_per_advance());
   const double q = 0.5 * U * U * N;
   const boundary::Surface surface = boundary::naca_surface(geometry::Naca4("0012"), 512);
   double cl_max = 0;
@@ -42,36 +45,48 @@ TEST(AirfoilStability, CaseAPitchUpAtRe2e5Runs) {
     flow.advance();
     // The sensor at every coarse step (0.0072 c/U), as a controller would read it.
     const boundary::SurfaceValues sv = flow.measure(surface, U, N);
-    ts.push_back(flow.fine_steps() / steps_per_t);
+    ts.push_back(flow.fine_steps() / steps_per_t - t_settle);
     lesp.push_back(boundary::lesp(surface, sv));
     bef.push_back(std::abs(boundary::bef(surface, sv)));
     if (k % 20 && k != advances) continue;
     const auto L = flow.take_interval().load;
-    const double t = flow.fine_steps() / steps_per_t, cl = L.fy / q;
+    const double t = flow.fine_steps() / steps_per_t - t_settle, cl = L.fy / q;
     ASSERT_TRUE(std::isfinite(cl)) << "t = " << t;
     cl_max = std::max(cl_max, std::abs(cl));
     if (k % 200 == 0)
       std::printf("t = %.2f alpha = %.2f deg cl = %.3f LESP %.4f |BEF| %.3f\n", t, flow.body().pose().alpha / deg, cl,
                   lesp.back(), bef.back());
   }
-  // Sensor smoothness, reported (not asserted: the issue's 1% bound is not met while the
-  // body moves). The largest jump between successive samples relative to the value, per
-  // phase. Measured with the pose-continuous wall fit (boundary/surface.hpp): LESP 17.9,
-  // 5.8, 8.8, 10.5% and |BEF| 29.7, 22.5, 17.6, 17.8% for the four windows (with the former
-  // step weights: 65.9, 8.6, 11.6, 5.6% and 29.4, 26.9, 19.5, 27.8%), against at most 1.1%
-  // and 0.55% for the same airfoil held at 12 deg. Not from the refilled state: the same
-  // run with no refill at all jumps alike. What remains is the lattice's own near-wall state:
-  // when a cell next to the leading edge is retired, its neighbour's density jumps by up to
-  // 0.7% (Cp by ~1.4) and stays, and an acoustic pulse of ~5e-4 spreads from it; no fit of
-  // the cells' values can remove a jump of the values themselves.
+  // Sensor smoothness (the issue: no jumps above 1% of the value between samples). Per
+  // window of 2 c/U, the largest step between successive samples relative to the value,
+  // and the largest second difference (what the step has beyond the local trend: a jump
+  // shows in it whole, a smooth change hardly). Before the wall cells faded (Walls::fade
+  // = 0, `--wall-fade 0`) the sensors jumped at every tag change next to the leading edge:
+  // this test (without the settling then) measured steps LESP 17.9, 5.8, 8.8, 10.5% and
+  // |BEF| 29.7, 22.5, 17.6, 17.8%. With fading (1/2 cell), measured here: steps LESP 1.1,
+  // 0.6, 1.8, 6.9% and |BEF| 3.0, 3.4, 2.7, 3.1%, second differences LESP 1.3, 0.4, 1.5,
+  // 3.9% and |BEF| 2.8, 1.5, 2.0, 3.7% (case_a itself, sampled alike: steps <= 2.3% / 2.7%,
+  // second differences <= 1.0% / 1.1%). The steps left are mostly the sensors' own rate of
+  // change at this sampling (|BEF| moves by half its value within 0.2 c/U in the unsteady
+  // phases); the 1% of the issue is met by LESP before stall only. Bounds: steps 8%,
+  // second differences 5% (each met by none of the windows without fading).
   for (double t0 : {0.5, 2.0, 4.0, 6.0}) {
-    double jl = 0, jb = 0;
+    double jl = 0, jb = 0, kl = 0, kb = 0;
     for (std::size_t k = 1; k < ts.size(); ++k) {
       if (ts[k] < t0 || ts[k] > t0 + 2) continue;
       jl = std::max(jl, std::abs(lesp[k] - lesp[k - 1]) / lesp[k - 1]);
       jb = std::max(jb, std::abs(bef[k] - bef[k - 1]) / bef[k - 1]);
+      if (k + 1 < ts.size()) {
+        kl = std::max(kl, std::abs(lesp[k + 1] - 2 * lesp[k] + lesp[k - 1]) / lesp[k]);
+        kb = std::max(kb, std::abs(bef[k + 1] - 2 * bef[k] + bef[k - 1]) / bef[k]);
+      }
     }
-    std::printf("t in [%.1f, %.1f]: largest jump LESP %.3f%%, |BEF| %.3f%%\n", t0, t0 + 2, 100 * jl, 100 * jb);
+    std::printf("t in [%.1f, %.1f]: largest step LESP %.3f%%, |BEF| %.3f%%; largest second difference LESP %.3f%%, "
+                "|BEF| %.3f%%\n", t0, t0 + 2, 100 * jl, 100 * jb, 100 * kl, 100 * kb);
+    EXPECT_LT(jl, 0.08) << "t0 = " << t0;
+    EXPECT_LT(jb, 0.08) << "t0 = " << t0;
+    EXPECT_LT(kl, 0.05) << "t0 = " << t0;
+    EXPECT_LT(kb, 0.05) << "t0 = " << t0;
   }
   const double alpha = flow.body().pose().alpha / deg;
   std::printf("reached alpha = %.2f deg, max |cl| = %.3f\n", alpha, cl_max);

@@ -51,15 +51,22 @@ TEST(MovingBody, TranslatingCylinderMatchesFixedCylinderInAStream) {
   // The same flow in two frames of a periodic box: a cylinder at rest in fluid that moves
   // at U, and a cylinder moving at -U through fluid at rest. D = 20, U = 0.05, Re = 30.
   // The drag histories, in windows of 0.5 D/U after the first D/U, agree within 1% (the
-  // issue asks 2%; measured <= 0.6%, and 1.9-4.3% without the momentum of refilled and
-  // retired cells, which this bound must catch). What differs between the frames is the
+  // issue asks 2%; measured <= 0.64%, and 1.9-4.3% without the momentum of refilled and
+  // retired cells, which this bound must catch). The cylinder at rest is given a motion
+  // that holds it, so that both frames use the same wall treatment (a moving body fades
+  // its wall cells, Walls::fade: with fading in one frame only they differ by up to 2.2%). What differs between the frames is the
   // lattice's own velocity-dependent error (O(Ma^2) in the collision) and the cells the
   // moving body crosses (its refill impulses, averaged over each window).
   const int d = 20, nx = 240, ny = 120;
   const double u = 0.05, tau = 0.6;
   const long steps = static_cast<long>(5 * d / u), window = static_cast<long>(0.5 * d / u);
   for (CollisionKind kind : {CollisionKind::rr, CollisionKind::kbc}) {
-    const auto fixed = cylinder_drag(nx, ny, d, 60.3, u, kind, tau, boundary::Refill::extrapolated, nullptr, steps, window);
+    geometry::Pose rest;
+    rest.pivot = {60.3, 0.5 * ny + 0.2};
+    rest.pivot_xi = 0;
+    rest.chord = d;
+    auto still = [rest](double) { return rest; };
+    const auto fixed = cylinder_drag(nx, ny, d, 60.3, u, kind, tau, boundary::Refill::extrapolated, still, steps, window);
     geometry::Pose start;
     start.pivot = {200.3, 0.5 * ny + 0.2};
     start.pivot_xi = 0;
@@ -150,4 +157,92 @@ TEST(MovingBody, OscillatingCylinderForceStaysSmooth) {
       else
         EXPECT_GT(hf, 0.2) << name(refill) << ": the unspread impulses should exceed the bound";
     }
+}
+
+namespace {
+
+// The largest second difference |x[k+1] - 2 x[k] + x[k-1]|: a jump of the signal shows in
+// it whole, a smooth change (the start's acoustic waves, periods of hundreds of samples)
+// hardly at all.
+double largest_kink(const std::vector<double>& x) {
+  double worst = 0;
+  for (std::size_t k = 1; k + 1 < x.size(); ++k) worst = std::max(worst, std::abs(x[k + 1] - 2 * x[k] + x[k - 1]));
+  return worst;
+}
+
+}  // namespace
+
+TEST(MovingBody, FadingMakesTheSurfacePressureContinuousAsCellsChange) {
+  // A cylinder (D = 20 cells) accelerating smoothly to u = 0.02 (tanh, 500 steps) through
+  // fluid at rest (Re = 40, periodic box), sampled every 2 steps over D/u steps after 2 D/u:
+  // the front stagnation pressure (less the surface mean, which the box's acoustic waves
+  // move as a whole) and the pressure drag coefficient. What changes between samples is
+  // the smooth evolution of the flow and the lattice's response to cells turning solid
+  // ahead of the body and fluid behind it (a cell crossing every 1/u = 50 steps on the
+  // axis); the largest second difference tells the two apart (a jump shows in it whole).
+  // Measured, largest kink of front cp / pressure cd: 0.596 / 0.107 without fading
+  // (Walls::fade = 0), 0.039 / 0.016 with the study's fading (1/2 cell); D = 40: 0.191 /
+  // 0.029 against 0.015 / 0.0055. Bound: fading removes at least 3/4 of each.
+  //
+  // What fading costs, measured: the momentum-exchange drag is unchanged (1.958 / 1.959),
+  // but the force the cells beside the wall carry through the fading links is not in the
+  // wall-stress fit, so the surface force falls short of the momentum exchange by 7.4%
+  // (D = 20; 0.8% without fading) and 2.8% (D = 40; 0.2%): a first-order bias of the
+  // reconstructed friction on moving walls, bounded here at 10%. The static walls of the
+  // validation cases do not fade.
+  const int d = 20, nx = 240, ny = 120;
+  const double u = 0.02, re = 40, tau = d2q9::tau_of_viscosity(u * d / re), ramp = 500;
+  const long start_steps = static_cast<long>(2 * d / u), steps = start_steps + static_cast<long>(d / u);
+  const boundary::Surface surface = boundary::circle_surface(geometry::Circle{0.5}, 128);
+  const double ds = std::numbers::pi / surface.size();  // arc per point, in diameters
+  const double q = 0.5 * u * u * d;
+  double kinks[2][2] = {}, exchange_cd[2] = {}, surface_cd[2] = {};
+  for (const int fading : {0, 1}) {
+    bodyflow::Setup s;
+    s.grid.rects = {LevelRect{0, 0, nx, ny}};
+    s.grid.edge_x = s.grid.edge_y = Edge::periodic;
+    s.grid.tau_finest = tau;
+    s.grid.collision = CollisionKind::rr;
+    s.far.edges = {boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none};
+    s.wall_fade = fading ? 0.5 : 0.0;
+    geometry::Pose start;
+    start.pivot = {200.3, 0.5 * ny + 0.2};
+    start.pivot_xi = 0;
+    start.chord = d;
+    s.body.set_pose(start);
+    s.motion = [start, u, ramp](double t) {
+      geometry::Pose p = start;
+      p.pivot[0] -= u * ramp * std::log(std::cosh(t / ramp));
+      p.pivot_velocity = {-u * std::tanh(t / ramp), 0};
+      return p;
+    };
+    bodyflow::BodyFlow<double> flow(s);
+    std::vector<double> front, drag;
+    for (long k = 1; k <= steps; ++k) {
+      flow.advance();
+      if (k == start_steps) flow.take_interval();
+      if (k <= start_steps || k % 2) continue;
+      const boundary::SurfaceValues sv = flow.measure(surface, u, d);  // cp against u^2 / 2
+      double mean = 0, cd = 0;
+      for (std::size_t j = 0; j < surface.size(); ++j) {
+        mean += sv.cp[j] / surface.size();
+        cd -= sv.cp[j] * surface.points[j].normal[0] * ds;
+      }
+      front.push_back(sv.cp[surface.size() / 2] - mean);  // theta = pi, the front
+      drag.push_back(cd);
+      surface_cd[fading] += boundary::surface_force(surface, sv, d, {0, 0}).fx / q;
+    }
+    // The body moves along -x: its drag points along +x.
+    exchange_cd[fading] = flow.take_interval().load.fx / q;
+    surface_cd[fading] /= double(front.size());
+    kinks[fading][0] = largest_kink(front);
+    kinks[fading][1] = largest_kink(drag);
+    std::printf("fade %.1f cells: front cp - mean %.4f, largest kink %.4f; pressure cd %.4f, largest kink %.4f; "
+                "mean cd by momentum exchange %.4f, of the surface %.4f\n",
+                s.wall_fade, front.back(), kinks[fading][0], drag.back(), kinks[fading][1], exchange_cd[fading],
+                surface_cd[fading]);
+  }
+  for (int k = 0; k < 2; ++k) EXPECT_LT(kinks[1][k], 0.25 * kinks[0][k]) << (k ? "pressure cd" : "front cp");
+  EXPECT_LT(std::abs(surface_cd[1] / exchange_cd[1] - 1), 0.1);
+  EXPECT_LT(std::abs(surface_cd[0] / exchange_cd[0] - 1), 0.02);
 }
