@@ -176,10 +176,13 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
     for (int i = 1; i < d2q9::Q; ++i) {
       const int fx = x - d2q9::cx[i], fy = y - d2q9::cy[i];
       if (!fluid(fx, fy)) continue;
-      // Beyond the fading cell the ray meets the wall at its own cut, else (a ray along
-      // the wall) where it meets the wall's tangent line, at most one link further.
+      // Beyond the fading cell the ray meets the wall at its own cut; else (a ray at a
+      // grazing angle, or along the wall) where it meets the wall's tangent line, taken
+      // as approached at no less than fade/2 per link so that the cut still tends to the
+      // fading cell as d -> 0 (whichever ray y keeps once x_s is solid has q -> 1 then),
+      // at most one link further.
       const double approach = -(d2q9::cx[i] * g[0] + d2q9::cy[i] * g[1]) / gn;
-      const double beyond = own_q[i] > 0 ? own_q[i] : approach > d ? d / approach : 1.0;
+      const double beyond = own_q[i] > 0 ? own_q[i] : std::min(1.0, d / std::max(approach, 0.5 * walls.fade));
       const double q = 1 + beyond;
       fade_links_.push_back({fx, fy, static_cast<std::uint8_t>(i), q});
       fade_weight_.push_back(weight);
@@ -477,6 +480,13 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
     for (const links::Link& L : *set)
       if (L.x < 0 || L.x >= nx_ || L.y < 0 || L.y >= ny_ || L.i < 1 || L.i >= d2q9::Q)
         throw io::StateError("state image: a wall link outside the block");
+  const int parts = static_cast<int>(placed.moment_centers.size());
+  for (const auto* set : {&link_part_, &fade_part_})
+    for (const int p : *set)
+      if (p < 0 || p >= parts) throw io::StateError("state image: a wall link of an unknown part");
+  for (std::size_t k = 0; k < fade_links_.size(); ++k)
+    if (!(fade_links_[k].q > 1 && fade_links_[k].q <= 2 && fade_weight_[k] >= 0 && fade_weight_[k] <= 1))
+      throw io::StateError("state image: a fading link out of range");
   for (const std::int32_t c : band_)
     if (c < 0 || static_cast<std::size_t>(c) >= phi_.size()) throw io::StateError("state image: a wall cell outside the block");
   walls_ = placed;

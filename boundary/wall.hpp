@@ -33,8 +33,11 @@
 // B the q >= 1/2 bounce-back above for a virtual link from y through x_s to the wall, q_v =
 // 1 + (x_s's own q along c_i, or the distance along c_i to the wall's tangent line) in
 // (1, 2]. As d -> 0, w -> 1 and q_v -> 1: the blend becomes the link y will have once x_s
-// is solid, so the change of tag is continuous. The momentum the blend takes from the
-// fluid goes to the wall: F += w (c_i + u_w)(B - f*_opp(i)(x_s)).
+// is solid, so the change of tag is continuous. (Rays along the wall get the same blend,
+// with q_v -> 1 as well: on a convex wall their y may stay fluid when x_s turns solid;
+// dropping them, or weighting grazing ones down, made the Case A sensors kink 2-4x more.)
+// The momentum the blend takes from the fluid goes to the wall:
+// F += w (c_i + u_w)(B - f*_opp(i)(x_s)).
 // Refill (Caiazzo 2008, doi:10.1080/10618560802238275, "equilibrium plus non-equilibrium"
 // of Lallemand & Luo 2003): the fresh cell gets the equilibrium at rho, u extrapolated
 // linearly from the two fluid cells along the lattice direction closest to the wall
@@ -86,8 +89,9 @@ struct Walls {
   double max_step_displacement = INFINITY;
   // Fading (cells; 0: off): a fluid cell closer than this to the wall fades out of its
   // neighbours' streaming as the wall approaches it, and back in as the wall recedes, so
-  // that a cell changing between solid and fluid does so with no weight (see the notes
-  // above finish_step). Meant for moving walls; a static wall gains nothing from it.
+  // that a cell changing between solid and fluid does so with no weight (see "Fading" in
+  // the notes at the top of this file). Meant for walls whose cells change tag; a static
+  // wall, or a circle turning about its centre, gains nothing from it.
   double fade = 0;
 };
 
@@ -174,8 +178,8 @@ class WallBoundary {
   std::vector<CellTag> tags_;
   std::vector<links::Link> links_;
   std::vector<int> link_part_;
-  // Fading links (see the notes above finish_step): fluid node, direction into the fading
-  // cell, q_v in (1, 2], blend weight, part.
+  // Fading links (see "Fading" at the top): fluid node, direction into the fading cell,
+  // q_v in (1, 2], blend weight, part.
   std::vector<links::Link> fade_links_;
   std::vector<double> fade_weight_;
   std::vector<int> fade_part_;

@@ -44,8 +44,9 @@ struct Setup {
   // the reference flow needs to cross a cell, 1/U.
   double impulse_spreading_steps = 20;
   // Cells (distance to the wall) over which a moving body's cells fade out of, and into,
-  // their neighbours' streaming as they turn solid or fluid (boundary::Walls::fade); a body
-  // at rest does not fade.
+  // their neighbours' streaming as they turn solid or fluid (boundary::Walls::fade). Only a
+  // body with a motion fades (also one the motion holds still); cases whose motion never
+  // changes a cell's tag (a circle turning about its centre) set 0.
   double wall_fade = 0.5;
 };
 

@@ -339,6 +339,7 @@ int main(int argc, char** argv) {
       p.alpha_dot = rate;
       return p;
     };
+    s.wall_fade = 0;  // a circle turning about its centre changes no cell's tag
   } else if (o.motion == "translating") {
     // Upstream at U from x_c: the Galilean-invariance counterpart of a fixed cylinder.
     const double u = U;

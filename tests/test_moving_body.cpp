@@ -116,9 +116,10 @@ TEST(MovingBody, OscillatingCylinderForceStaysSmooth) {
   // box), force sampled every 4 steps over the second period. The content above 60 times
   // the oscillation frequency (periods under 33 steps; the box's acoustic modes lie below
   // 10 f) is what cells changing between solid and fluid put there: each moves one cell's
-  // momentum rho u_w in one step. Bound: 10% of the force's rms. Measured: 0.046-0.047 with
-  // the impulses spread over 1/u_max = 20 steps (ImpulseSpreader), 0.28-0.29 without, for
-  // every refill.
+  // momentum rho u_w in one step. Bound: 10% of the force's rms. Measured (the cylinder's
+  // wall cells fade, Walls::fade = 1/2): 0.041-0.043 with the impulses spread over 1/u_max
+  // = 20 steps (ImpulseSpreader), 0.275 without, for every refill (before fading:
+  // 0.046-0.047 and 0.28-0.29).
   //
   // What refill does not decide here, measured: extrapolated, equilibrium and no refill
   // give the same high-frequency content and the same Galilean-invariance error (within
@@ -181,15 +182,15 @@ TEST(MovingBody, FadingMakesTheSurfacePressureContinuousAsCellsChange) {
   // ahead of the body and fluid behind it (a cell crossing every 1/u = 50 steps on the
   // axis); the largest second difference tells the two apart (a jump shows in it whole).
   // Measured, largest kink of front cp / pressure cd: 0.596 / 0.107 without fading
-  // (Walls::fade = 0), 0.039 / 0.016 with the study's fading (1/2 cell); D = 40: 0.191 /
-  // 0.029 against 0.015 / 0.0055. Bound: fading removes at least 3/4 of each.
+  // (Walls::fade = 0), 0.042 / 0.017 with the study's fading (1/2 cell). Bound: fading
+  // removes at least 3/4 of each.
   //
   // What fading costs, measured: the momentum-exchange drag is unchanged (1.958 / 1.959),
-  // but the force the cells beside the wall carry through the fading links is not in the
-  // wall-stress fit, so the surface force falls short of the momentum exchange by 7.4%
-  // (D = 20; 0.8% without fading) and 2.8% (D = 40; 0.2%): a first-order bias of the
-  // reconstructed friction on moving walls, bounded here at 10%. The static walls of the
-  // validation cases do not fade.
+  // but the reconstructed surface force falls short of it by 7.5% (D = 20; 0.8% without
+  // fading) and 2.8% (D = 40; 0.2%): a first-order bias, mostly in the friction. The
+  // fading links themselves carry -5.6% of the drag at D = 20 and +0.6% at D = 40, so it
+  // is the flow beside the fading layer, which the wall-stress fit reads, that differs.
+  // Bounded here at 10%. The static walls of the validation cases do not fade.
   const int d = 20, nx = 240, ny = 120;
   const double u = 0.02, re = 40, tau = d2q9::tau_of_viscosity(u * d / re), ramp = 500;
   const long start_steps = static_cast<long>(2 * d / u), steps = start_steps + static_cast<long>(d / u);
