@@ -176,6 +176,13 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
     for (int i = 1; i < d2q9::Q; ++i) {
       const int fx = x - d2q9::cx[i], fy = y - d2q9::cy[i];
       if (!fluid(fx, fy)) continue;
+      // Not across a part of the body thinner than a link (the trailing edge): there the
+      // two cells lie on opposite sides and the ray from one through the other meets no
+      // wall of the fading cell's side.
+      bool across = false;
+      for (const double t : {0.25, 0.5, 0.75})
+        across = across || !(walls.level(fx + t * d2q9::cx[i], fy + t * d2q9::cy[i]) > 0);
+      if (across) continue;
       // Beyond the fading cell the ray meets the wall at its own cut; else (a ray at a
       // grazing angle, or along the wall) where it meets the wall's tangent line, taken
       // as approached at no less than fade/2 per link so that the cut still tends to the
