@@ -3,8 +3,8 @@
 // 0.5) at Re = 2e5, M = 0.1, 256 cells per chord on the finest level (tau_f - 1/2 = 2.2e-4,
 // six levels), in single precision as the study runs, to t = 8.5 (alpha = 27.4 deg): no
 // NaN, density within (0.5, 2) and the lift finite throughout. With KBC, the airfoil
-// default: measured density in [0.884, 1.006] on the finest level at the end, |cl| up to
-// 2.59 (after 4 c/U at rest at alpha0, then the motion), and the sensors' smoothness
+// default: measured density in [0.938, 1.006] on the finest level at the end, |cl| up to
+// 2.27 (after 4 c/U at rest at alpha0, then the motion), and the sensors' smoothness
 // below. RR diverges here (NaN at t = 1.7, alpha = 7.9 deg): its regularization keeps no
 // entropic stabilisation for the under-resolved shear layers at tau this close to 1/2.
 #include <gtest/gtest.h>
@@ -64,9 +64,9 @@ TEST(AirfoilStability, CaseAPitchUpAtRe2e5Runs) {
   // = 0, `--wall-fade 0`) the sensors jumped at every tag change next to the leading edge:
   // this test (without the settling then) measured steps LESP 17.9, 5.8, 8.8, 10.5% and
   // |BEF| 29.7, 22.5, 17.6, 17.8%. With fading (1/2 cell), measured here: steps LESP 1.1,
-  // 0.7, 2.9, 9.6% and |BEF| 3.7, 3.1, 3.0, 3.7%, second differences LESP 1.2, 0.4, 1.3,
-  // 5.0% and |BEF| 2.9, 1.6, 1.6, 3.2% (case_a itself, sampled alike: steps <= 2.3% /
-  // 3.8%, second differences <= 1.5% / 2.8%). The steps left are mostly the sensors' own
+  // 0.6, 2.6, 2.6% and |BEF| 3.4, 3.1, 3.6, 6.6%, second differences LESP 1.4, 0.5, 1.5,
+  // 2.7% and |BEF| 2.8, 1.5, 1.9, 4.5% (case_a itself, sampled alike: steps <= 2.9% /
+  // 3.9%, second differences <= 2.1% / 5.2%). The steps left are mostly the sensors' own
   // rate of change at this sampling (|BEF| moves by half its value within 0.2 c/U); the 1%
   // of the issue is met by LESP before stall only. Bounds, for the windows before stall (t
   // < 6, alpha < 20 deg; past it the leading-edge suction collapses and sheds, and the
