@@ -22,11 +22,13 @@
 // surface.cpp). With the former step weights (Gaussian cut at R, every fluid cell in) the
 // BEF of a static airfoil in a smooth synthetic field changed by 0.13-0.16% between poses
 // whether 0.02 or 0.005 deg apart, a discontinuity; now by 0.045% and 0.0115%, O(step)
-// (tests/test_surface.cpp). Most of the sensors' jumps on a moving body are not the
-// reconstruction's, though: the lattice's own near-wall state jumps. When a cell next to a
-// moving wall is retired or refilled, its neighbour's density can jump by 0.7% (Cp by
+// (tests/test_surface.cpp). Most of the sensors' jumps on a moving body were not the
+// reconstruction's, though: the lattice's own near-wall state jumped. When a cell next to
+// a moving wall was retired or refilled, its neighbour's density could jump by 0.7% (Cp by
 // ~1.4 at the leading edge, Case A at 256 cells per chord) and stay there until the next
-// change, and an acoustic pulse of ~5e-4 in density spreads from it. Tried against that
+// change. The walls' fading (boundary/wall.hpp) makes that change continuous (Case A's
+// raw LESP and |BEF| then step by at most 1-4% between coarse steps before stall, against
+// 5-30%); the pressure fit leaves the fading cells out. Tried earlier against the jumps
 // (pitching run, t in [2, 3]): keeping the first cell layer out of the pressure fit (ramp
 // from 0.5 to 1.5 cells) with a 5.5-cell pressure radius halved the largest LESP jump (7.6
 // -> 2.6%) but not BEF's (~20%), and biased the static airfoil's surface drag 3.3% from
