@@ -30,6 +30,9 @@
 
 namespace lbstall::bodyflow {
 
+// The fading of the study's moving walls (cells; boundary/wall.hpp).
+inline constexpr double kMovingWallFade = 0.5;
+
 struct Setup {
   GridSpec grid;
   boundary::FarField far;  // on the coarsest level
@@ -43,11 +46,10 @@ struct Setup {
   // and fluid reaches the reported force (boundary::ImpulseSpreader); cases use the time
   // the reference flow needs to cross a cell, 1/U.
   double impulse_spreading_steps = 20;
-  // Cells (distance to the wall) over which a moving body's cells fade out of, and into,
-  // their neighbours' streaming as they turn solid or fluid (boundary::Walls::fade). Only a
-  // body with a motion fades (also one the motion holds still); cases whose motion never
-  // changes a cell's tag (a circle turning about its centre) set 0.
-  double wall_fade = 0.5;
+  // Cells (distance to the wall) over which the body's cells fade out of, and into, their
+  // neighbours' streaming as they turn solid or fluid (boundary::Walls::fade); 0: off. Cases
+  // whose motion changes cells' tags set kMovingWallFade.
+  double wall_fade = 0;
 };
 
 // Cells a body must keep from the finest block's edges: on a single level, the second node
@@ -239,7 +241,7 @@ class BodyFlow {
                                           std::max(std::abs(box[1] - p[1]), std::abs(box[3] - p[1]))), 0.0);
     w.max_step_displacement = std::hypot(b.pose().pivot_velocity[0], b.pose().pivot_velocity[1]) +
                               std::abs(b.pose().alpha_dot) * r;
-    w.fade = setup_.motion ? setup_.wall_fade : 0;
+    w.fade = setup_.wall_fade;
     w.box = {static_cast<int>(std::floor(box[0] - ox)) - 1, static_cast<int>(std::floor(box[1] - oy)) - 1,
              static_cast<int>(std::ceil(box[2] - ox)) + 2, static_cast<int>(std::ceil(box[3] - oy)) + 2};
     return w;

@@ -339,7 +339,6 @@ int main(int argc, char** argv) {
       p.alpha_dot = rate;
       return p;
     };
-    s.wall_fade = 0;  // a circle turning about its centre changes no cell's tag
   } else if (o.motion == "translating") {
     // Upstream at U from x_c: the Galilean-invariance counterpart of a fixed cylinder.
     const double u = U;
@@ -357,6 +356,7 @@ int main(int argc, char** argv) {
       p.pivot_velocity = {-u, 0};
       return p;
     };
+    s.wall_fade = bodyflow::kMovingWallFade;
   } else if (o.motion == "oscillating") {
     const double A = o.amplitude * D, w = 2 * std::numbers::pi * o.frequency / steps_per_t;
     for (double side : {-1.0, 1.0}) {
@@ -371,6 +371,7 @@ int main(int argc, char** argv) {
       p.pivot_velocity = {-A * w * std::cos(w * t), 0};
       return p;
     };
+    s.wall_fade = bodyflow::kMovingWallFade;
   }
   const double dp_front = cx - 0.5 * D, dp_back = cx + 0.5 * D;
   return run::guarded("cylinder", [&] {

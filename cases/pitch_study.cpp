@@ -30,7 +30,7 @@ struct Options : run::RunFlags {
   double t_end = 0, sample_every = 0.01, snapshot_every = 0;
   double t_settle = 4;         // static run at alpha0 before t = 0
   double sensor_filter = 0.2;  // time constant of the causal filter the trackers see
-  double wall_fade = bodyflow::Setup{}.wall_fade;  // cells, boundary::Walls::fade
+  double wall_fade = bodyflow::kMovingWallFade;  // cells, boundary::Walls::fade
   bodyflow::SensorOptions sensors;
   std::string snapshot_alphas, snapshot_times;  // comma-separated lists
 };

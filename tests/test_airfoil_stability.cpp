@@ -26,6 +26,7 @@ TEST(AirfoilStability, CaseAPitchUpAtRe2e5Runs) {
   bodyflow::AirfoilSpec spec = bodyflow::pitching_study_spec();
   spec.collision = CollisionKind::kbc;
   bodyflow::Setup s = bodyflow::airfoil_setup(spec);
+  s.wall_fade = bodyflow::kMovingWallFade;  // as the study runs it
   const double N = spec.cells_per_chord, U = bodyflow::lattice_velocity(spec), steps_per_t = N / U;
   const geometry::Pose start = s.body.pose();
   s.motion = [=](double steps) {

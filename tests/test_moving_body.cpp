@@ -17,7 +17,8 @@ namespace {
 
 // A cylinder of diameter d cells in an nx x ny periodic box of fluid, which starts in
 // uniform motion at (ux, 0); the cylinder follows `motion` (null: at rest). Returns the
-// force f_x, a mean over every `every` steps, for `steps` steps.
+// force f_x, a mean over every `every` steps, for `steps` steps. The wall cells fade as the
+// study's do (bodyflow::kMovingWallFade), the body at rest too.
 std::vector<double> cylinder_drag(int nx, int ny, double d, double x0, double ux, CollisionKind kind, double tau,
                                   boundary::Refill refill, std::function<geometry::Pose(double)> motion,
                                   long steps, int every, double spreading = 20) {
@@ -30,6 +31,7 @@ std::vector<double> cylinder_drag(int nx, int ny, double d, double x0, double ux
   s.far.ux = ux;
   s.refill = refill;
   s.impulse_spreading_steps = spreading;
+  s.wall_fade = bodyflow::kMovingWallFade;  // also at rest: both frames use one wall treatment
   geometry::Pose pose;
   pose.pivot = {x0, 0.5 * ny + 0.2};
   pose.pivot_xi = 0;
@@ -52,21 +54,16 @@ TEST(MovingBody, TranslatingCylinderMatchesFixedCylinderInAStream) {
   // at U, and a cylinder moving at -U through fluid at rest. D = 20, U = 0.05, Re = 30.
   // The drag histories, in windows of 0.5 D/U after the first D/U, agree within 1% (the
   // issue asks 2%; measured <= 0.64%, and 1.9-4.3% without the momentum of refilled and
-  // retired cells, which this bound must catch). The cylinder at rest is given a motion
-  // that holds it, so that both frames use the same wall treatment (a moving body fades
-  // its wall cells, Walls::fade: with fading in one frame only they differ by up to 2.2%). What differs between the frames is the
-  // lattice's own velocity-dependent error (O(Ma^2) in the collision) and the cells the
-  // moving body crosses (its refill impulses, averaged over each window).
+  // retired cells, which this bound must catch). Both frames fade their wall cells
+  // (Walls::fade; with fading in one frame only they differ by up to 2.2%). What differs
+  // between the frames is the lattice's own velocity-dependent error (O(Ma^2) in the
+  // collision) and the cells the moving body crosses (its refill impulses, averaged over
+  // each window).
   const int d = 20, nx = 240, ny = 120;
   const double u = 0.05, tau = 0.6;
   const long steps = static_cast<long>(5 * d / u), window = static_cast<long>(0.5 * d / u);
   for (CollisionKind kind : {CollisionKind::rr, CollisionKind::kbc}) {
-    geometry::Pose rest;
-    rest.pivot = {60.3, 0.5 * ny + 0.2};
-    rest.pivot_xi = 0;
-    rest.chord = d;
-    auto still = [rest](double) { return rest; };
-    const auto fixed = cylinder_drag(nx, ny, d, 60.3, u, kind, tau, boundary::Refill::extrapolated, still, steps, window);
+    const auto fixed = cylinder_drag(nx, ny, d, 60.3, u, kind, tau, boundary::Refill::extrapolated, nullptr, steps, window);
     geometry::Pose start;
     start.pivot = {200.3, 0.5 * ny + 0.2};
     start.pivot_xi = 0;
@@ -205,7 +202,7 @@ TEST(MovingBody, FadingMakesTheSurfacePressureContinuousAsCellsChange) {
     s.grid.tau_finest = tau;
     s.grid.collision = CollisionKind::rr;
     s.far.edges = {boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none};
-    s.wall_fade = fading ? 0.5 : 0.0;
+    s.wall_fade = fading ? bodyflow::kMovingWallFade : 0.0;
     geometry::Pose start;
     start.pivot = {200.3, 0.5 * ny + 0.2};
     start.pivot_xi = 0;
