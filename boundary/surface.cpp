@@ -275,7 +275,7 @@ geometry::Vec2 viscous_traction(const WallState& w, const geometry::Vec2& n, dou
 
 template <typename T>
 SurfaceValues measure_surface(const Block<T>& b, const WallBoundary<T>& wall, const geometry::RigidBody& body,
-                              const Surface& surface, const FlowScales& sc) {
+                              const Surface& surface, const FlowScales& sc, const std::vector<std::uint8_t>* only) {
   const std::vector<SurfacePoint>& points = surface.points;
   const std::size_t n = points.size();
   SurfaceValues v;
@@ -289,6 +289,7 @@ SurfaceValues measure_surface(const Block<T>& b, const WallBoundary<T>& wall, co
   for (std::size_t k = 0; k < n; ++k) lab[k] = pose.to_lab(points[k].body);
 #pragma omp parallel for schedule(dynamic, 16)
   for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(n); ++k) {
+    if (only && !(*only)[k]) continue;
     const SurfacePoint& pt = points[k];
     const geometry::Vec2 xw = lab[k];
     // Neighbouring sample points, at least half a cell apart, as further no-slip data within
@@ -417,8 +418,8 @@ template WallState reconstruct_wall(const Block<float>&, const WallBoundary<floa
 template WallState reconstruct_wall(const Block<double>&, const WallBoundary<double>&, const geometry::Vec2&,
                                     const geometry::Vec2&, const geometry::Vec2&, const std::vector<WallPoint>&);
 template SurfaceValues measure_surface(const Block<float>&, const WallBoundary<float>&, const geometry::RigidBody&,
-                                       const Surface&, const FlowScales&);
+                                       const Surface&, const FlowScales&, const std::vector<std::uint8_t>*);
 template SurfaceValues measure_surface(const Block<double>&, const WallBoundary<double>&, const geometry::RigidBody&,
-                                       const Surface&, const FlowScales&);
+                                       const Surface&, const FlowScales&, const std::vector<std::uint8_t>*);
 
 }  // namespace lbstall::boundary

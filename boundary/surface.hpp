@@ -51,6 +51,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "boundary/body.hpp"
@@ -134,10 +135,13 @@ struct SurfaceValues {
   std::vector<double> traction_x, traction_y;
 };
 
-// Reconstructs every point of `points` for `body` (its pose in block coordinates).
+// Reconstructs every point of `points` for `body` (its pose in block coordinates); with
+// `only`, just the points where it is non-zero (the others stay NaN): a body on several
+// refinement levels reads each point on its own level (cases/body_flow.hpp).
 template <typename T>
 SurfaceValues measure_surface(const Block<T>& b, const WallBoundary<T>& wall, const geometry::RigidBody& body,
-                              const Surface& surface, const FlowScales& scales);
+                              const Surface& surface, const FlowScales& scales,
+                              const std::vector<std::uint8_t>* only = nullptr);
 
 // Integral of f over the arc (trapezoid between successive points) where xi <= xi_max;
 // an interval that crosses xi_max is cut where the quadratic through it and its neighbour

@@ -122,8 +122,13 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
       const links::Link& L = links_[k];
       const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, fluid(L.x - cx[L.i], L.y - cy[L.i]));
       returning_[k] = static_cast<T>(r.back);
-      // Populations are stored shifted (g = f - w); momentum needs the full f (w_i = w_opp(i)).
-      const double f_out = r.out + w[L.i], f_in = double(returning_[k]) + w[L.i];
+      // Populations are stored shifted (g = f - w). The rest state's part of the exchange,
+      // 2 w_i c_i per link (the u_w terms cancel), sums to zero over a closed wall, so it is
+      // left out: then a part of a wall (a body on several refinement levels, each level
+      // counting the links of its own cells) carries the gauge pressure p - p_0 only, not
+      // p_0 = 1/3 over an open piece of wall, which cost O(1) in cd where the levels' parts
+      // do not tile the wall exactly.
+      const double f_out = r.out, f_in = double(returning_[k]);
       fx[k] = (cx[L.i] - r.uw[0]) * f_out + (cx[L.i] + r.uw[0]) * f_in;
       fy[k] = (cy[L.i] - r.uw[1]) * f_out + (cy[L.i] + r.uw[1]) * f_in;
     }
@@ -142,12 +147,14 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const links::Link& L = links_[k];
     b.incoming(L.x, L.y, opposite[L.i]) = returning_[k];
+    if (!own_.owns(L.x + L.q * cx[L.i], L.y + L.q * cy[L.i])) continue;
     const int p = link_part_[k];
     add_load(exchange_.loads[p], walls_.moment_centers[p], L.x + L.q * cx[L.i], L.y + L.q * cy[L.i], fx[k], fy[k]);
   }
   for (std::ptrdiff_t k = 0; k < nf; ++k) {
     const links::Link& L = fade_links_[k];
     b.incoming(L.x, L.y, opposite[L.i]) = fade_returning_[k];
+    if (!own_.owns(L.x + L.q * cx[L.i], L.y + L.q * cy[L.i])) continue;
     const int p = fade_part_[k];
     add_load(exchange_.loads[p], walls_.moment_centers[p], L.x + L.q * cx[L.i], L.y + L.q * cy[L.i], fx[n + k],
              fy[n + k]);
@@ -292,7 +299,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
         double jx, jy;
         momentum(g, jx, jy);
         const int p = part_of(walls, x, y);
-        add_load(loads[p], walls.moment_centers[p], x, y, jx, jy);
+        if (own_.owns(x, y)) add_load(loads[p], walls.moment_centers[p], x, y, jx, jy);
         ++exchange_.retired;
       } else {
         fresh.emplace_back(x, y);
@@ -431,6 +438,7 @@ void WallBoundary<T>::refill_cell(Block<T>& b, int x, int y, const Walls& walls,
     b.store(x, y, g);
   }
   // The fluid's new momentum in the cell came from the body.
+  if (!own_.owns(x, y)) return;
   b.load(x, y, g);
   double jx, jy;
   momentum(g, jx, jy);

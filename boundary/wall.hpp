@@ -15,7 +15,9 @@
 //   2. the momentum the links carry into the walls is summed with the correction of Wen,
 //      Zhang, Tsai, Tian & Fang (2014, doi:10.1016/j.jcp.2014.02.018), which measures
 //      each population's momentum relative to the wall: per link
-//        F += (c_i - u_w) f*_i(x_f) - (c_opp(i) - u_w) f_opp(i)(x_f, t+1);
+//        F += (c_i - u_w) f*_i(x_f) - (c_opp(i) - u_w) f_opp(i)(x_f, t+1)
+//      with f - w_i for f (the rest state's part sums to zero over a closed wall, and
+//      leaving it out keeps a piece of wall free of the rest pressure; wall.cpp);
 //   3. the walls move to where they are during the next step: cells are re-tagged and the
 //      links re-cut inside a box around the body; fluid cells the body now covers are
 //      retired (their momentum goes to the body), solid cells it uncovers are refilled
@@ -47,9 +49,11 @@
 //
 // Solid cells are swept with the fluid ones (no mask in the kernel); what they compute is
 // never read by a fluid cell, since every population a fluid cell pulls from a solid cell
-// is overwritten by step 1. (Nor by the grid's restriction: bodies keep clear of the fine
-// cells it reads, cases/body_flow.hpp body_clearance.) The walls are described at the half step (position and
-// velocity at t + 1/2), which keeps the scheme second order in time for moving bodies.
+// is overwritten by step 1. (Nor by the grid's level coupling, whose stencils read fluid
+// cells only, from solid_cells(): lbm/grid.hpp.) The walls are described at the half step
+// (position and velocity at t + 1/2), which keeps the scheme second order in time for
+// moving bodies. A body on several refinement levels has one WallBoundary per level, each
+// in its level's own cells and steps (cases/body_flow.hpp).
 #pragma once
 
 #include <algorithm>
@@ -146,6 +150,21 @@ class WallBoundary {
   const StepExchange& finish_step(Block<T>& b, const Walls* next);
 
   CellTag tag(int x, int y) const { return tags_[static_cast<std::size_t>(y) * nx_ + x]; }
+  // The tags as bytes (0 fluid, 1 solid), row-major: what lbm's Grid::set_solid_cells reads.
+  const std::uint8_t* solid_cells() const { return reinterpret_cast<const std::uint8_t*>(tags_.data()); }
+  // The part of the wall whose momentum this block reports (a body on several refinement
+  // levels, each counting its own part so that the levels' sum counts every piece of wall
+  // once): links whose wall point x_f + q c_i, and retired or refilled cells whose centre,
+  // lies inside `inside` and not inside `hole` (block cell coordinates; the default counts
+  // everything). Links outside are still bounced back, cells still retired and refilled.
+  struct Ownership {
+    double x0 = -INFINITY, y0 = -INFINITY, x1 = INFINITY, y1 = INFINITY;  // inside
+    double hx0 = 0, hy0 = 0, hx1 = 0, hy1 = 0;                            // hole (empty)
+    bool owns(double x, double y) const {
+      return x >= x0 && x < x1 && y >= y0 && y < y1 && !(x >= hx0 && x < hx1 && y >= hy0 && y < hy1);
+    }
+  };
+  void set_ownership(const Ownership& o) { own_ = o; }
   bool fluid(int x, int y) const {
     return x >= 0 && x < nx_ && y >= 0 && y < ny_ && tag(x, y) == CellTag::fluid;
   }
@@ -194,6 +213,7 @@ class WallBoundary {
   std::vector<std::int32_t> band_;
   std::vector<float> last_q_;  // q of each (cell, direction - 1) when last cut, or -1
   links::Box box_{0, 0, 0, 0};
+  Ownership own_;
   Walls walls_;  // as placed
   StepExchange exchange_;
 };

@@ -40,22 +40,40 @@ struct Setup {
   geometry::RigidBody body{geometry::Circle{0.5}, geometry::Pose{}};  // its pose at t = 0
   // Pose at a time in finest steps; unset for a body at rest.
   std::function<geometry::Pose(double)> motion;
-  // Cells the body must keep from the finest block's edges (body_clearance()).
+  // Cells (of the coarsest level) the body must keep from the domain's edges; at least
+  // kDomainClearance.
   int margin_cells = 4;
-  // Time constant (finest steps) over which the momentum of cells changing between solid
-  // and fluid reaches the reported force (boundary::ImpulseSpreader); cases use the time
-  // the reference flow needs to cross a cell, 1/U.
+  // Time constant (steps of each level) over which the momentum of cells changing between
+  // solid and fluid reaches the reported force (boundary::ImpulseSpreader); cases use the
+  // time the reference flow needs to cross a cell, 1/U (the same on every level).
   double impulse_spreading_steps = 20;
   // Cells (distance to the wall) over which the body's cells fade out of, and into, their
   // neighbours' streaming as they turn solid or fluid (boundary::Walls::fade); 0: off. Cases
   // whose motion changes cells' tags set kMovingWallFade.
   double wall_fade = 0;
+  // Poses (finest cells, as `body`) the body takes during the run: a sample of its motion
+  // that includes its extremes. Which levels hold the body, and which level each surface
+  // point is read on, follow from them (BodyFlow). Empty: the first step's pose only.
+  std::vector<geometry::Pose> swept;
 };
 
-// Cells a body must keep from the finest block's edges: on a single level, the second node
-// of every interpolated link and the wall-stress fit (4); under a coarser level also the
-// fine cells the restriction reads (2 kRestrictionDepth - 1 ... 2 kRestrictionDepth + 2 from
-// the edge), which must hold fluid, not the solid cells' own dynamics, plus those 4.
+// Cells a body must keep from the edges of the domain (the coarsest level), in that level's
+// cells: the second node of every interpolated link and the wall-stress fit.
+inline constexpr int kDomainClearance = 4;
+// Covered rings of a coarse level that the coupling reads or evolves (the restriction ring
+// kRestrictionDepth cells in, the coarse-dynamics rings outside it, one more for links): a
+// body that comes this close to a finer level's edge, from inside it, is on the coarse
+// level too.
+inline constexpr int kCoupledDepth = kRestrictionDepth + 2;
+// Cells a wall-stress fit keeps from its level's edge (beyond the fit radius): the ghosts
+// and the first ring hold coupling data.
+inline constexpr int kFitEdgeCells = 2;
+
+// Cells a body must keep from the finest block's edges in the layouts that keep it inside
+// the finest level (the airfoil cases without a nose patch, the cylinder): on a single
+// level the second node of every link and the fit (4); under a coarser level the fine cells
+// the restriction reads too. A body may cross an interface (the coupling reads fluid cells
+// only), but a finer level then has to cover what is measured there.
 inline int body_clearance(int levels) { return levels > 1 ? 2 * kRestrictionDepth + 2 + 4 : 4; }
 
 // The reason a setup is refused, for the cases to name the flag to blame.
@@ -73,23 +91,52 @@ inline bool fits(const GridSpec& grid, const geometry::RigidBody& b, int margin)
          box[3] <= r.y0 + r.ny - margin;
 }
 
+// A body on every refinement level it touches. Level l (spacing h = 2^l finest cells) has
+// its own walls, in its own cells and steps: its step n runs from finest time n h to (n+1) h
+// and its walls are the body's at (n + 1/2) h, so each level bounces back, fades, retires
+// and refills with the pose of its own half step. Lattice velocities are the same on every
+// level (acoustic scaling), so the wall velocity is too. Each level reports the momentum
+// exchange of the fluid cells it owns (not covered by a finer level; WallBoundary::
+// set_unowned), and one level-l step's momentum, h^2 times its lattice value in finest
+// units (cells are h^2 finest cells), enters the sum of the output interval, whose mean is
+// per finest step; moments, taken about the pivot in level cells, get h^3. A level holds
+// the body when one of its poses (Setup::swept) reaches the level's own cells or the
+// covered rings its coupling reads (kCoupledDepth); deeper under a finer level it is not
+// needed, since no fluid cell ever reads those coarse cells.
+// The surface sensors read each sample point on the finest level whose cells hold its fit
+// (the fit radius and kFitEdgeCells inside the level's edge) at every swept pose: a point's
+// level is fixed for the run, so no sensor jumps as the body moves across a level's edge.
 template <typename T>
 class BodyFlow {
  public:
-  explicit BodyFlow(const Setup& s)
-      : setup_(s), grid_(s.grid), wall_(grid_.block(0).nx(), grid_.block(0).ny(), s.refill), body_(s.body) {
-    spreader_.steps = s.impulse_spreading_steps;
-    origin_x_ = grid_.rect(0).x0 + 0.5;
-    origin_y_ = grid_.rect(0).y0 + 0.5;
+  explicit BodyFlow(const Setup& s) : setup_(s), grid_(s.grid), body_(s.body) {
+    spreading_steps_ = s.impulse_spreading_steps;
     initialise_uniform();
     if (setup_.motion) body_.set_pose(setup_.motion(0.5));
-    const int margin = std::max(s.margin_cells, body_clearance(grid_.levels()));
-    if (!fits(s.grid, body_, margin))
-      throw SetupError(SetupError::Kind::does_not_fit, "the body does not fit inside the finest level with " +
-                                                           std::to_string(margin) + " cells to spare");
-    wall_.place(walls_of(body_));
-    if (wall_.links().empty())
-      throw SetupError(SetupError::Kind::no_links, "too coarse: the body cuts no lattice link");
+    swept_ = s.swept;
+    swept_.push_back(body_.pose());
+    const LevelRect& top = grid_.rect(grid_.levels() - 1);
+    const double H = 1 << (grid_.levels() - 1), m = H * std::max(s.margin_cells, kDomainClearance);
+    for (const geometry::Pose& p : swept_) {
+      const auto box = box_at(p);
+      if (!(box[0] >= H * top.x0 + m && box[1] >= H * top.y0 + m && box[2] <= H * (top.x0 + top.nx) - m &&
+            box[3] <= H * (top.y0 + top.ny) - m))
+        throw SetupError(SetupError::Kind::does_not_fit, "the body leaves the domain (or comes within " +
+                                                             std::to_string(kDomainClearance) + " cells of its edge)");
+    }
+    levels_.resize(grid_.levels());
+    for (int l = 0; l < grid_.levels(); ++l) {
+      if (!touches(l)) continue;
+      const Block<T>& b = grid_.block(l);
+      levels_[l] = std::make_unique<LevelWall>(b.nx(), b.ny(), s.refill, body_);
+      LevelWall& lw = *levels_[l];
+      lw.spreader.steps = spreading_steps_;
+      lw.wall.set_ownership(ownership(l));
+      lw.wall.place(walls_of(body_, l));
+      grid_.set_solid_cells(l, lw.wall.solid_cells());
+      links_ += lw.wall.links().size();
+    }
+    if (links_ == 0) throw SetupError(SetupError::Kind::no_links, "too coarse: the body cuts no lattice link");
     grid_.set_step_hook([this](int l) { on_step(l); });
   }
   BodyFlow(const BodyFlow&) = delete;
@@ -120,8 +167,16 @@ class BodyFlow {
   Grid<T>& grid() { return grid_; }
   boundary::FarField& far_field() { return setup_.far; }
   const Grid<T>& grid() const { return grid_; }
-  const boundary::WallBoundary<T>& wall() const { return wall_; }
-  const geometry::RigidBody& body() const { return body_; }  // walls of the last step
+  // The walls of level l (has_wall(l) must hold): the finest level that has any by default.
+  bool has_wall(int l) const { return l >= 0 && l < grid_.levels() && levels_[l] != nullptr; }
+  const boundary::WallBoundary<T>& wall(int l = -1) const { return levels_.at(l < 0 ? finest_wall() : l)->wall; }
+  int finest_wall() const {
+    for (int l = 0; l < grid_.levels(); ++l)
+      if (levels_[l]) return l;
+    return -1;
+  }
+  // Walls of the last step of the finest level that has the body, in lab finest cells.
+  const geometry::RigidBody& body() const { return levels_[finest_wall()]->body; }
   long fine_steps() const { return fine_steps_; }
   int fine_steps_per_advance() const { return 1 << (grid_.levels() - 1); }
   // Cell updates per finest step: level l updates its cells every 2^l finest steps.
@@ -135,41 +190,51 @@ class BodyFlow {
   // The body where it is now (after fine_steps() steps), in the finest block's cell
   // coordinates: what the surface sensor reads the flow at. (body() holds the walls of the
   // coming step, half a step later.)
-  geometry::RigidBody body_now_in_block() const {
+  geometry::RigidBody body_now_in_block() const { return body_now_in_level(0); }
+  // The same in level l's cells and steps.
+  geometry::RigidBody body_now_in_level(int l) const {
     geometry::RigidBody b = body_;
-    geometry::Pose p = setup_.motion ? setup_.motion(double(fine_steps_)) : body_.pose();
-    p.pivot = {p.pivot[0] - origin_x_, p.pivot[1] - origin_y_};
-    b.set_pose(p);
+    b.set_pose(to_level(setup_.motion ? setup_.motion(double(fine_steps_)) : body_.pose(), l));
     return b;
   }
 
-  // Checkpoints between two advance() calls: the grid, the walls, the body's pose, the
+  // Checkpoints between two advance() calls: the grid, each level's walls and pose, the
   // step counters and the force sums not yet taken, so that a loaded flow continues
   // bitwise as the saved one would (tests/check_restart.sh).
   void save_state(io::StateWriter& out) const {
     out.section("body flow");
     grid_.save_state(out);
-    out.put(body_.pose());  // before the walls: loading them needs their functions
-    wall_.save_state(out);
+    for (const auto& lw : levels_) {
+      if (!lw) continue;
+      out.put(lw->body.pose());  // before the walls: loading them needs their functions
+      lw->wall.save_state(out);
+      out.put(std::int64_t(lw->steps));
+      out.put(lw->spreader.held);
+    }
     out.put(std::int64_t(fine_steps_));
     out.put(std::int64_t(steps_in_sum_));
     out.put(std::int32_t(fresh_));
     out.put(std::int32_t(retired_));
     out.put(sum_);
-    out.put(spreader_.held);
     out.put(setup_.far.velocity_scale);
   }
   void load_state(io::StateReader& in) {
     in.section("body flow");
     grid_.load_state(in);
-    body_.set_pose(in.get<geometry::Pose>());
-    wall_.load_state(in, walls_of(body_));
+    for (int l = 0; l < grid_.levels(); ++l) {
+      if (!levels_[l]) continue;
+      LevelWall& lw = *levels_[l];
+      lw.body.set_pose(in.get<geometry::Pose>());
+      lw.wall.load_state(in, walls_of(lw.body, l));
+      lw.steps = static_cast<long>(in.get<std::int64_t>());
+      in.get(lw.spreader.held);
+    }
+    body_.set_pose(body().pose());
     fine_steps_ = static_cast<long>(in.get<std::int64_t>());
     steps_in_sum_ = static_cast<long>(in.get<std::int64_t>());
     fresh_ = in.get<std::int32_t>();
     retired_ = in.get<std::int32_t>();
     in.get(sum_);
-    in.get(spreader_.held);
     in.get(setup_.far.velocity_scale);
   }
 
@@ -184,7 +249,7 @@ class BodyFlow {
   Divergence check_stability(const StabilityLimits& limits = {}) const {
     for (int l = 0; l < grid_.levels(); ++l) {
       const Instability bad = find_instability_where(grid_.block(l), limits, [&](int x, int y) {
-        return grid_.covered(l, x, y) || (l == 0 && !wall_.fluid(x, y));
+        return grid_.covered(l, x, y) || (levels_[l] && !levels_[l]->wall.fluid(x, y));
       });
       if (bad.found) {
         const double h = 1 << l;
@@ -194,10 +259,76 @@ class BodyFlow {
     return {};
   }
 
-  // Wall pressure, shear and vorticity at the surface's points now (boundary/surface.hpp).
+  // The level each point of `surface` is read on (see the class notes): the finest level
+  // with walls whose cells hold the point's fit at every swept pose; -1 where none does.
+  std::vector<int> surface_levels(const boundary::Surface& surface) const {
+    std::vector<int> level(surface.size(), -1);
+    const double reach = std::max(boundary::kFitRadius, boundary::kPressureFitRadius) + kFitEdgeCells;
+    for (std::size_t k = 0; k < surface.size(); ++k)
+      for (int l = 0; l < grid_.levels() && level[k] < 0; ++l) {
+        if (!levels_[l]) continue;
+        const LevelRect& r = grid_.rect(l);
+        const double h = 1 << l, m = reach * h;
+        bool inside = true;
+        for (const geometry::Pose& p : swept_) {
+          const geometry::Vec2 x = p.to_lab(surface.points[k].body);
+          inside = inside && x[0] >= h * r.x0 + m && x[0] <= h * (r.x0 + r.nx) - m && x[1] >= h * r.y0 + m &&
+                   x[1] <= h * (r.y0 + r.ny) - m;
+        }
+        if (inside) level[k] = l;
+      }
+    return level;
+  }
+
+  // Wall pressure, shear and vorticity at the surface's points now (boundary/surface.hpp),
+  // each read on its level (surface_levels); positions in the finest block's cells.
   boundary::SurfaceValues measure(const boundary::Surface& surface, double u_ref, double length) const {
-    const boundary::FlowScales sc{d2q9::viscosity(1 / grid_.relaxation(0).omega), u_ref, 1.0, length};
-    return boundary::measure_surface(grid_.block(0), wall_, body_now_in_block(), surface, sc);
+    if (cached_points_ != surface.points.data() || cached_levels_.size() != surface.size()) {
+      cached_levels_ = surface_levels(surface);
+      cached_points_ = surface.points.data();
+    }
+    boundary::SurfaceValues all;
+    const std::size_t n = surface.size();
+    for (auto* f : {&all.x, &all.y, &all.cp, &all.cf, &all.omega, &all.dpds, &all.domega_dn, &all.rho,
+                    &all.traction_x, &all.traction_y})
+      f->assign(n, NAN);
+    const geometry::Vec2 pivot0 = body_now_in_block().pose().pivot;
+    for (int l = 0; l < grid_.levels(); ++l) {
+      std::vector<std::uint8_t> here(n, 0);
+      bool any = false;
+      for (std::size_t k = 0; k < n; ++k) any |= (here[k] = cached_levels_[k] == l) != 0;
+      if (!any) continue;
+      const double h = 1 << l;
+      const boundary::FlowScales sc{d2q9::viscosity(1 / grid_.relaxation(l).omega), u_ref, 1.0, length / h};
+      const geometry::RigidBody b = body_now_in_level(l);
+      const boundary::SurfaceValues v = boundary::measure_surface(grid_.block(l), levels_[l]->wall, b, surface, sc, &here);
+      // Level cells to the finest block's: about the pivot, scaled by h. Lattice pressures
+      // and viscous tractions are the same on every level (acoustic scaling), and the
+      // nondimensional values are.
+      const geometry::Vec2 pl = b.pose().pivot;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!here[k]) continue;
+        all.x[k] = pivot0[0] + h * (v.x[k] - pl[0]);
+        all.y[k] = pivot0[1] + h * (v.y[k] - pl[1]);
+        all.cp[k] = v.cp[k];
+        all.cf[k] = v.cf[k];
+        all.omega[k] = v.omega[k];
+        all.dpds[k] = v.dpds[k];
+        all.domega_dn[k] = v.domega_dn[k];
+        all.rho[k] = v.rho[k];
+        all.traction_x[k] = v.traction_x[k];
+        all.traction_y[k] = v.traction_y[k];
+      }
+    }
+    return all;
+  }
+
+  // 1 for fluid, 0 for solid per level (empty where the level has no walls): the snapshots' masks.
+  std::vector<std::vector<double>> fluid_masks() const {
+    std::vector<std::vector<double>> m(grid_.levels());
+    for (int l = 0; l < grid_.levels(); ++l)
+      if (levels_[l]) m[l] = levels_[l]->wall.fluid_mask();
+    return m;
   }
 
   // Density at a lab point (finest cells), bilinear between the cell centres of the finest
@@ -212,7 +343,8 @@ class BodyFlow {
       if (grid_.covered(l, i, j) || grid_.covered(l, i + 1, j + 1) || grid_.covered(l, i + 1, j) ||
           grid_.covered(l, i, j + 1))
         continue;
-      if (l == 0 && !(wall_.fluid(i, j) && wall_.fluid(i + 1, j) && wall_.fluid(i, j + 1) && wall_.fluid(i + 1, j + 1)))
+      if (const auto& lw = levels_[l];
+          lw && !(lw->wall.fluid(i, j) && lw->wall.fluid(i + 1, j) && lw->wall.fluid(i, j + 1) && lw->wall.fluid(i + 1, j + 1)))
         return NAN;
       const double a = u - i, b = v - j;
       auto rho = [&](int x, int y) {
@@ -227,13 +359,72 @@ class BodyFlow {
   }
 
  private:
-  boundary::Walls walls_of(const geometry::RigidBody& b) const {
+  struct LevelWall {
+    LevelWall(int nx, int ny, boundary::Refill refill, const geometry::RigidBody& b) : wall(nx, ny, refill), body(b) {}
+    boundary::WallBoundary<T> wall;
+    geometry::RigidBody body;  // lab pose of the level's coming step
+    boundary::ImpulseSpreader spreader;
+    long steps = 0;
+  };
+
+  // A lab pose (finest cells and steps) in level l's block cells and steps.
+  geometry::Pose to_level(geometry::Pose p, int l) const {
+    const double h = 1 << l;
+    p.pivot = {p.pivot[0] / h - grid_.rect(l).x0 - 0.5, p.pivot[1] / h - grid_.rect(l).y0 - 0.5};
+    p.chord /= h;
+    p.alpha_dot *= h;  // rad per level step; pivot velocities (cells per step) are unchanged
+    return p;
+  }
+  std::array<double, 4> box_at(const geometry::Pose& p) const {
+    geometry::RigidBody b = body_;
+    b.set_pose(p);
+    return b.bounds();
+  }
+  // The part of the wall level l reports (class notes): its rectangle less kOwnEdge of its
+  // cells at its edge (not on the coarsest level), where its links are not all there (their
+  // fluid nodes would be ghosts), less the part its finer level reports. The levels' parts
+  // tile the wall, so the momentum of each piece of it is counted once.
+  typename boundary::WallBoundary<T>::Ownership ownership(int l) const {
+    constexpr double kOwnEdge = 2;
+    typename boundary::WallBoundary<T>::Ownership o;
+    const LevelRect& r = grid_.rect(l);
+    if (l + 1 < grid_.levels()) o = {kOwnEdge - 0.5, kOwnEdge - 0.5, r.nx - 0.5 - kOwnEdge, r.ny - 0.5 - kOwnEdge};
+    if (l > 0 && levels_[l - 1]) {
+      // The finer level's part, in this level's cells (its cell i spans [i - 1/2, i + 1/2]).
+      const LevelRect& f = grid_.rect(l - 1);
+      const double a = f.x0 / 2 - r.x0 - 0.5, b = f.y0 / 2 - r.y0 - 0.5, e = kOwnEdge / 2;
+      o.hx0 = a + e, o.hy0 = b + e, o.hx1 = a + f.nx / 2 - e, o.hy1 = b + f.ny / 2 - e;
+    }
+    return o;
+  }
+
+  // Whether level l must hold the body (class notes).
+  bool touches(int l) const {
+    const LevelRect& r = grid_.rect(l);
+    const double h = 1 << l;
+    for (const geometry::Pose& p : swept_) {
+      const auto box = box_at(p);
+      const double g = 2 * h;  // links and the band reach two cells beyond the body
+      const double x0 = box[0] - g, y0 = box[1] - g, x1 = box[2] + g, y1 = box[3] + g;
+      if (x1 <= h * r.x0 || x0 >= h * (r.x0 + r.nx) || y1 <= h * r.y0 || y0 >= h * (r.y0 + r.ny)) continue;
+      if (l == 0) return true;
+      const LevelRect& f = grid_.rect(l - 1);
+      const double d = kCoupledDepth * h;  // the covered rings the coupling reads
+      const bool deep = x0 >= h * (f.x0 / 2) + d && y0 >= h * (f.y0 / 2) + d && x1 <= h * ((f.x0 + f.nx) / 2) - d &&
+                        y1 <= h * ((f.y0 + f.ny) / 2) - d;
+      if (!deep) return true;
+    }
+    return false;
+  }
+
+  boundary::Walls walls_of(const geometry::RigidBody& lab, int l) const {
+    geometry::RigidBody b = lab;
+    b.set_pose(to_level(lab.pose(), l));
     boundary::Walls w;
-    const double ox = origin_x_, oy = origin_y_;
-    w.level = [b, ox, oy](double x, double y) { return b.level(x + ox, y + oy); };
-    w.velocity = [b, ox, oy](double x, double y) { return b.velocity(x + ox, y + oy); };
+    w.level = [b](double x, double y) { return b.level(x, y); };
+    w.velocity = [b](double x, double y) { return b.velocity(x, y); };
     const geometry::Vec2 p = b.pose().pivot;
-    w.moment_centers = {{p[0] - ox, p[1] - oy}};
+    w.moment_centers = {{p[0], p[1]}};
     const auto box = b.bounds();
     // A point of the body moves by |v_pivot| + |alpha_dot| r per step, r at most the
     // distance from the pivot to the farthest corner of the body's box.
@@ -242,8 +433,8 @@ class BodyFlow {
     w.max_step_displacement = std::hypot(b.pose().pivot_velocity[0], b.pose().pivot_velocity[1]) +
                               std::abs(b.pose().alpha_dot) * r;
     w.fade = setup_.wall_fade;
-    w.box = {static_cast<int>(std::floor(box[0] - ox)) - 1, static_cast<int>(std::floor(box[1] - oy)) - 1,
-             static_cast<int>(std::ceil(box[2] - ox)) + 2, static_cast<int>(std::ceil(box[3] - oy)) + 2};
+    w.box = {static_cast<int>(std::floor(box[0])) - 1, static_cast<int>(std::floor(box[1])) - 1,
+             static_cast<int>(std::ceil(box[2])) + 2, static_cast<int>(std::ceil(box[3])) + 2};
     return w;
   }
 
@@ -261,18 +452,24 @@ class BodyFlow {
     if (l == 0) {
       ++fine_steps_;
       ++steps_in_sum_;
+    }
+    if (LevelWall* lw = levels_[l].get()) {
+      const double h = 1 << l;
+      ++lw->steps;
       const boundary::StepExchange* ex;
       if (setup_.motion) {
-        body_.set_pose(setup_.motion(fine_steps_ + 0.5));
-        const boundary::Walls next = walls_of(body_);
-        ex = &wall_.finish_step(grid_.block(0), &next);
+        lw->body.set_pose(setup_.motion((double(lw->steps) + 0.5) * h));
+        const boundary::Walls next = walls_of(lw->body, l);
+        ex = &lw->wall.finish_step(grid_.block(l), &next);
       } else {
-        ex = &wall_.finish_step(grid_.block(0), nullptr);
+        ex = &lw->wall.finish_step(grid_.block(l), nullptr);
       }
-      const boundary::WallLoad moved = spreader_.push(ex->transfer[0]);
-      sum_.fx += ex->loads[0].fx + moved.fx;
-      sum_.fy += ex->loads[0].fy + moved.fy;
-      sum_.mz += ex->loads[0].mz + moved.mz;
+      if (l == finest_wall()) body_.set_pose(lw->body.pose());
+      const boundary::WallLoad moved = lw->spreader.push(ex->transfer[0]);
+      const double fs = h * h, ms = h * h * h;  // level momentum and moment in finest units
+      sum_.fx += fs * (ex->loads[0].fx + moved.fx);
+      sum_.fy += fs * (ex->loads[0].fy + moved.fy);
+      sum_.mz += ms * (ex->loads[0].mz + moved.mz);
       fresh_ += ex->fresh;
       retired_ += ex->retired;
     }
@@ -281,14 +478,17 @@ class BodyFlow {
 
   Setup setup_;
   Grid<T> grid_;
-  boundary::WallBoundary<T> wall_;
-  geometry::RigidBody body_;
-  double origin_x_ = 0, origin_y_ = 0;
+  std::vector<std::unique_ptr<LevelWall>> levels_;  // null where a level has no walls
+  geometry::RigidBody body_;                        // shape, and the finest walls' pose
+  std::vector<geometry::Pose> swept_;
+  double spreading_steps_ = 20;
+  std::size_t links_ = 0;
   long fine_steps_ = 0;
   long steps_in_sum_ = 0;
   int fresh_ = 0, retired_ = 0;
   boundary::WallLoad sum_;
-  boundary::ImpulseSpreader spreader_;
+  mutable const boundary::SurfacePoint* cached_points_ = nullptr;
+  mutable std::vector<int> cached_levels_;
 };
 
 // Writes surface distributions as group `group` (DESIGN.md §6: s, xi, x, y, cp, cf, omega_w,
@@ -389,7 +589,7 @@ class SnapshotWriter {
     const std::string group = io::snapshot_group(count_);
     write_surface(file, "/surface/" + group.substr(std::string("/snapshots/").size()), surface, sv, now.pose(),
                   length_, t);
-    const std::vector<double> fluid = flow.wall().fluid_mask();
+    const std::vector<std::vector<double>> fluid = flow.fluid_masks();
     for (auto& g : io::write_grid_snapshot(file, group, flow.grid(), t, scales_, &fluid)) grids_.push_back(g);
     file.set_attribute(group, "alpha", now.pose().alpha * 180 / 3.14159265358979323846);
     ++count_;
@@ -464,21 +664,31 @@ std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const
 }
 
 // An airfoil in a free stream along +x on nested levels refined around it: the layout the
-// airfoil cases share. The finest level covers the airfoil at every angle in
-// [alpha_min, alpha_max] (the swept region of a pitching run) plus `pad`; each coarser
-// level adds `margin`; the pivot sits at the centre of a square domain; sponges line the
-// outflow, top and bottom. Lengths in chords, angles in radians. Throws
-// std::invalid_argument starting with the name of the flag to blame.
+// airfoil cases share. The body level (cells_per_chord) covers the airfoil at every angle
+// in [alpha_min, alpha_max] (the swept region of a pitching run) plus `pad`, and `wake`
+// more behind it; each coarser level adds `margin`; the pivot sits at the centre of a
+// square domain; sponges line the outflow, top and bottom. With nose_levels > 0, that many
+// finer levels (each twice as fine) nest round the region the leading edge sweeps: the
+// part xi <= nose_xi of the airfoil at every angle of the range, plus nose_pad on the
+// finest of them and each coarser nose level kMinMiddleMargin of its cells more (the body
+// level grows to hold them). The body then lies on every level it touches (BodyFlow), and
+// the stall sensors read the nose on the finest. Lengths in chords, angles in radians.
+// Throws std::invalid_argument starting with the name of the flag to blame.
 struct AirfoilSpec {
   std::string naca = "0012";
   double alpha_min = 0, alpha_max = 0;
   double re = 1000, ma = 0.1;
-  int cells_per_chord = 64;
-  int levels = 4;
+  int cells_per_chord = 64;  // on the body level
+  int levels = 4;            // the body level and the coarser ones
   double domain = 20, pad = 0.15, margin = 0.5, sponge = 2;  // pad: at least body_clearance + 2 cells
+  double wake = 0.25;        // body level beyond the trailing edge, on top of pad
+  int nose_levels = 0;
+  double nose_xi = 0.1, nose_pad = 0.01;
   // KBC: the only operator that runs the study's conditions (tests/test_airfoil_stability.cpp).
   CollisionKind collision = CollisionKind::kbc;
 };
+inline int finest_cells_per_chord(const AirfoilSpec& a) { return a.cells_per_chord << a.nose_levels; }
+inline int total_levels(const AirfoilSpec& a) { return a.levels + a.nose_levels; }
 
 // The study's airfoil (DESIGN.md §1: NACA 0012, Re = 2e5, M = 0.1) on the grid the stability
 // test and the body benchmark use: 256 cells per chord, six levels, the finest level over
@@ -501,53 +711,113 @@ inline AirfoilSpec pitching_study_spec() {
 inline double lattice_velocity(const AirfoilSpec& a) { return a.ma * std::sqrt(d2q9::cs2); }
 
 inline Setup airfoil_setup(const AirfoilSpec& a) {
-  const double N = a.cells_per_chord, U = lattice_velocity(a);
-  const double tau = finest_tau(U * N / a.re, a.collision);
+  if (a.nose_levels < 0 || a.nose_levels > 4) throw std::invalid_argument("--nose-levels: must be in [0, 4]");
+  if (a.nose_levels > 0 && !(a.nose_xi > 0 && a.nose_xi <= 0.5))
+    throw std::invalid_argument("--nose-xi: must be in (0, 0.5] chords");
+  if (a.nose_levels > 0 && !(a.nose_pad >= 0 && a.nose_pad <= 0.5))
+    throw std::invalid_argument("--nose-pad: must be in [0, 0.5] chords");
+  if (!(a.wake >= 0 && a.wake <= 5)) throw std::invalid_argument("--wake: must be in [0, 5] chords");
+  const int k = a.nose_levels;
+  const double Nb = a.cells_per_chord, Nf = finest_cells_per_chord(a), U = lattice_velocity(a);
+  const double tau = finest_tau(U * Nf / a.re, a.collision);
   Setup s;
   try {
     s.body = geometry::RigidBody(geometry::Naca4(a.naca.c_str()), geometry::Pose{});
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("--naca: ") + e.what());
   }
+  const auto& naca = std::get<geometry::Naca4>(s.body.shape());
   geometry::Pose pose;
-  pose.pivot = {0.5 * a.domain * N, 0.5 * a.domain * N};
-  pose.chord = N;
-  // The swept region: the union of the body's boxes over the angle range.
-  std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY};
-  constexpr int kAngles = 32;
-  for (int k = 0; k <= kAngles; ++k) {
-    pose.alpha = a.alpha_min + (a.alpha_max - a.alpha_min) * k / kAngles;
+  pose.pivot = {0.5 * a.domain * Nf, 0.5 * a.domain * Nf};
+  pose.chord = Nf;
+  // The swept regions (finest cells): the union of the body's boxes over the angle range,
+  // and of its nose xi <= nose_xi.
+  std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY}, nose = box;
+  auto grow = [](std::array<double, 4>& b, const geometry::Vec2& p) {
+    b = {std::min(b[0], p[0]), std::min(b[1], p[1]), std::max(b[2], p[0]), std::max(b[3], p[1])};
+  };
+  constexpr int kAngles = 32, kNosePoints = 64;
+  for (int j = 0; j <= kAngles; ++j) {
+    pose.alpha = a.alpha_min + (a.alpha_max - a.alpha_min) * j / kAngles;
     s.body.set_pose(pose);
+    s.swept.push_back(pose);
     const auto b = s.body.bounds();
-    box = {std::min(box[0], b[0]), std::min(box[1], b[1]), std::max(box[2], b[2]), std::max(box[3], b[3])};
+    grow(box, {b[0], b[1]});
+    grow(box, {b[2], b[3]});
+    const double sn = std::sqrt(a.nose_xi);
+    for (int m = -kNosePoints; m <= kNosePoints; ++m) grow(nose, pose.to_lab(naca.surface(sn * m / kNosePoints)));
   }
   pose.alpha = a.alpha_min;
   s.body.set_pose(pose);
+  // Nose levels j = 0 ... k-1 (cells 2^j finest cells), each in its own cells, the finest
+  // round the nose box plus the pad (at least the fit's reach and the clearance of a
+  // level's edge), each coarser one kMinMiddleMargin of its cells beyond the finer.
+  std::vector<LevelRect> rects;
+  constexpr int kAlign = 8;
+  auto floor_to = [](double v, int m) { return static_cast<int>(std::floor(v / m)) * m; };
+  auto ceil_to = [](double v, int m) { return static_cast<int>(std::ceil(v / m)) * m; };
+  double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;  // the last nose level, finest cells
+  for (int j = 0; j < k; ++j) {
+    const double h = 1 << j;
+    double x0, y0, x1, y1;  // in level-j cells
+    if (j == 0) {
+      const double p = std::max(a.nose_pad * Nf, boundary::kPressureFitRadius + kFitEdgeCells + 4.0);
+      x0 = nose[0] - p, y0 = nose[1] - p, x1 = nose[2] + p, y1 = nose[3] + p;
+    } else {
+      x0 = lo_x / h - kMinMiddleMargin, y0 = lo_y / h - kMinMiddleMargin;
+      x1 = hi_x / h + kMinMiddleMargin, y1 = hi_y / h + kMinMiddleMargin;
+    }
+    LevelRect r;
+    r.x0 = floor_to(x0, kAlign);
+    r.y0 = floor_to(y0, kAlign);
+    r.nx = ceil_to(x1, kAlign) - r.x0;
+    r.ny = ceil_to(y1, kAlign) - r.y0;
+    rects.push_back(r);
+    lo_x = h * r.x0, lo_y = h * r.y0, hi_x = h * (r.x0 + r.nx), hi_y = h * (r.y0 + r.ny);
+  }
+  // The body level: the swept body plus the pad and the wake, and the nose levels with
+  // kMinMiddleMargin of its cells to spare.
+  const double hb = 1 << k;
+  const double pad = std::max(a.pad * Nf, (body_clearance(a.levels) + 2) * hb);
+  std::array<double, 4> body_box{box[0] - pad, box[1] - pad, box[2] + pad + a.wake * Nf, box[3] + pad};
+  if (k > 0) {
+    const double m = (kMinMiddleMargin + kAlign) * hb;
+    body_box = {std::min(body_box[0], lo_x - m), std::min(body_box[1], lo_y - m), std::max(body_box[2], hi_x + m),
+                std::max(body_box[3], hi_y + m)};
+  }
   NestedLayout L;
   L.domain_x = L.domain_y = a.domain;
-  L.center_x = 0.5 * (box[0] + box[2]) / N;
-  L.center_y = 0.5 * (box[1] + box[3]) / N;
-  // The pad is at least the body's clearance from the finest edge, plus two cells.
-  const double pad = std::max(a.pad, (body_clearance(a.levels) + 2) / N);
-  L.finest_half_x = 0.5 * (box[2] - box[0]) / N + pad;
-  L.finest_half_y = 0.5 * (box[3] - box[1]) / N + pad;
+  L.center_x = 0.5 * (body_box[0] + body_box[2]) / Nf;
+  L.center_y = 0.5 * (body_box[1] + body_box[3]) / Nf;
+  L.finest_half_x = 0.5 * (body_box[2] - body_box[0]) / Nf;
+  L.finest_half_y = 0.5 * (body_box[3] - body_box[1]) / Nf;
   L.margin = a.margin;
   L.levels = a.levels;
   L.cells_per_unit = a.cells_per_chord;
   try {
-    s.grid.rects = nested_rects(L);
+    for (const LevelRect& r : nested_rects(L)) rects.push_back(r);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("--levels: ") + e.what());
   }
-  const int coarse = 1 << (a.levels - 1), sponge = static_cast<int>(std::lround(a.sponge * N / coarse));
-  if (a.levels > 1) {
-    const LevelRect& top = s.grid.rects.back();
-    const LevelRect& next = s.grid.rects[a.levels - 2];
+  if (k > 0) {
+    // The nose levels must sit inside the body level (it was grown to hold them; a domain
+    // too small for it clips it).
+    const LevelRect &f = rects[k - 1], &c = rects[k];
+    if (f.x0 / 2 - c.x0 < kMinMiddleMargin || f.y0 / 2 - c.y0 < kMinMiddleMargin ||
+        c.x0 + c.nx - (f.x0 + f.nx) / 2 < kMinMiddleMargin || c.y0 + c.ny - (f.y0 + f.ny) / 2 < kMinMiddleMargin)
+      throw std::invalid_argument("--nose-xi: the nose patch leaves the airfoil's level");
+  }
+  const int levels = total_levels(a);
+  const int coarse = 1 << (a.levels - 1), sponge = static_cast<int>(std::lround(a.sponge * Nb / coarse));
+  if (levels > 1) {
+    const LevelRect& top = rects.back();
+    const LevelRect& next = rects[levels - 2];
     if (next.x0 / 2 < sponge + kMinNestingMargin || next.y0 / 2 < sponge + kMinNestingMargin ||
         (next.x0 + next.nx) / 2 > top.nx - sponge - kMinNestingMargin ||
         (next.y0 + next.ny) / 2 > top.ny - sponge - kMinNestingMargin)
       throw std::invalid_argument("--domain: too small for the refined levels and the sponges");
   }
+  s.grid.rects = rects;
   s.grid.edge_x = s.grid.edge_y = Edge::open;
   s.grid.tau_finest = tau;
   s.grid.collision = a.collision;
@@ -555,6 +825,53 @@ inline Setup airfoil_setup(const AirfoilSpec& a) {
   s.far.sponge_width = {0, sponge, sponge, sponge};
   s.impulse_spreading_steps = 1 / U;
   return s;
+}
+
+// The nose patch and the wake pad of an airfoil case (AirfoilSpec): their flags, checks and
+// what they set. levels < 0: the case's default (a preset's).
+struct NoseOptions {
+  int levels = -1;
+  double xi = 0.1, pad = 0.01, wake = 0.25;
+  void add_flags(cli::Parser& cli, const char* levels_help) {
+    cli.option("nose-levels", levels, levels_help);
+    cli.option("nose-xi", xi, "the nose levels hold the airfoil's xi <= this at every angle of the run, chords, (0, 0.5]; >= --bef-xi");
+    cli.option("nose-pad", pad, "finest nose level beyond that region, chords, [0, 0.5]");
+    cli.option("wake", wake, "the airfoil's level beyond the trailing edge, chords, [0, 5]");
+  }
+  void check(const cli::Parser& cli, const SensorOptions& sensors, bool preset_default) const {
+    if (levels < (preset_default ? -1 : 0) || levels > 4)
+      cli.fail("--nose-levels", preset_default ? "must be -1 (the preset's) or in [0, 4]" : "must be in [0, 4]");
+    if (!(xi > 0 && xi <= 0.5)) cli.fail("--nose-xi", "must be in (0, 0.5] chords");
+    if (!(pad >= 0 && pad <= 0.5)) cli.fail("--nose-pad", "must be in [0, 0.5] chords");
+    if (!(wake >= 0 && wake <= 5)) cli.fail("--wake", "must be in [0, 5] chords");
+    if (levels != 0 && xi < sensors.bef_xi) cli.fail("--nose-xi", "the nose patch must hold the BEF zone: must be >= --bef-xi");
+  }
+  void apply(AirfoilSpec& a, int default_levels) const {
+    a.nose_levels = levels >= 0 ? levels : default_levels;
+    a.nose_xi = xi;
+    a.nose_pad = pad;
+    a.wake = wake;
+  }
+};
+
+// Where the stall sensors are read (BodyFlow::surface_levels): every point of the BEF zone
+// (xi <= bef_xi) on the finest level at every swept pose, and every point of the LESP zone
+// on some level. Empty when they are, else what is wrong, for the case to report against
+// its nose-patch flag before anything runs.
+template <typename T>
+std::string sensor_zone_problem(const BodyFlow<T>& flow, const boundary::Surface& surface, double bef_xi, double lesp_xi) {
+  const std::vector<int> level = flow.surface_levels(surface);
+  int coarsest = 0;
+  for (std::size_t k = 0; k < surface.size(); ++k) {
+    const double xi = surface.points[k].xi;
+    if (xi <= lesp_xi && level[k] < 0)
+      return "a point of the LESP zone (xi = " + std::to_string(xi) + ") lies on no level with the body";
+    if (xi <= bef_xi) coarsest = std::max(coarsest, level[k]);
+  }
+  if (coarsest > 0)
+    return "the finest level does not hold the BEF zone (xi <= " + std::to_string(bef_xi) +
+           ") at every angle of the run: part of it is read on level " + std::to_string(coarsest);
+  return {};
 }
 
 }  // namespace lbstall::bodyflow

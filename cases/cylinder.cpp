@@ -138,7 +138,7 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, U, std::isfinite(cd + cl),
                                         samples % bodyflow::kCellCheckSamples == 0)) {
         // The last state for inspection: every level, solid cells masked, lengths in D.
-        const std::vector<double> fluid = flow->wall().fluid_mask();
+        const std::vector<std::vector<double>> fluid = flow->fluid_masks();
         const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
         io::write_xdmf(xmf, o.out, grids);
         file->flush();

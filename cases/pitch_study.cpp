@@ -22,6 +22,7 @@ struct Options : run::RunFlags {
   std::string control = "none";
   std::string preset = "default";
   int cells_per_chord = 0, levels = 0;  // 0: the preset's
+  bodyflow::NoseOptions nose;          // nose.levels -1: the preset's
   double domain = 0;
   std::string naca = "0012";
   double re = 2e5, ma = 0.1;
@@ -35,13 +36,15 @@ struct Options : run::RunFlags {
   std::string snapshot_alphas, snapshot_times;  // comma-separated lists
 };
 
-// Resolution presets: finest cells per chord and levels (the coarsest then has 8 cells per
-// chord), in a 40-chord domain (20 c each way, DESIGN.md §3).
+// Resolution presets: cells per chord on the airfoil's level and its levels (the coarsest
+// then has 8 cells per chord), in a 40-chord domain (20 c each way, DESIGN.md §3), plus two
+// nose levels round the swept leading edge: 512 / 1024 / 2048 cells per chord where the
+// stall sensors read the flow (the leading-edge radius, 0.0158 c, is 8 / 16 / 32 cells).
 struct Preset {
   const char* name;
-  int cells_per_chord, levels;
+  int cells_per_chord, levels, nose_levels;
 };
-constexpr Preset kPresets[] = {{"quick", 128, 5}, {"default", 256, 6}, {"fine", 512, 7}};
+constexpr Preset kPresets[] = {{"quick", 128, 5, 2}, {"default", 256, 6, 2}, {"fine", 512, 7, 2}};
 
 // "10,12.5,15" -> {10, 12.5, 15}; false on anything else.
 bool parse_list(const std::string& text, std::vector<double>& values) {
@@ -61,7 +64,7 @@ template <typename T>
 int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const bodyflow::AirfoilSpec& spec,
         control::Controller& controller, const char* program, const std::vector<double>& snap_alphas,
         const std::vector<double>& snap_times) {
-  const double N = spec.cells_per_chord, U = bodyflow::lattice_velocity(spec), steps_per_t = N / U;
+  const double N = bodyflow::finest_cells_per_chord(spec), U = bodyflow::lattice_velocity(spec), steps_per_t = N / U;
   const double q = 0.5 * U * U * N;
   // The body follows the controller's plan; the walls of a finest step are those at its
   // half step (body_flow.hpp), between the controller's steps.
@@ -71,7 +74,7 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   // runs start from the static solution, not from the impulsive start's transient.
   // Whole coarsest steps of settling, so that t = 0 falls on a step of every level and the
   // body's clock is the time series' clock.
-  const int per = 1 << (spec.levels - 1);
+  const int per = 1 << (bodyflow::total_levels(spec) - 1);
   const long settle = static_cast<long>(std::ceil(o.t_settle * steps_per_t / per));
   const double settle_steps = double(settle) * per;
   setup.motion = [&controller, rest, steps_per_t, settle_steps](double steps) {
@@ -96,6 +99,9 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
+  if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
+      !why.empty())
+    cli.fail(spec.nose_levels > 0 ? "--nose-xi" : "--cells-per-chord", why);
   bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, rest.pivot);
   auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
     in.section("pitch study");
@@ -117,6 +123,8 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
   file->set_attribute("/", "cells_per_chord_used", static_cast<std::int64_t>(spec.cells_per_chord));
   file->set_attribute("/", "levels_used", static_cast<std::int64_t>(spec.levels));
+  file->set_attribute("/", "nose_levels_used", static_cast<std::int64_t>(spec.nose_levels));
+  file->set_attribute("/", "finest_cells_per_chord", static_cast<std::int64_t>(N));
   file->set_attribute("/", "domain_used", spec.domain);
   file->set_attribute("/", "sample_interval_used", sample * per / steps_per_t);
   file->create_group("/events");
@@ -245,9 +253,12 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   const bool case_b = motion.kind == control::MotionKind::gaussian_sine;
   cli::Parser cli(d.program, d.summary);
   cli.option("control", o.control, "which criterion triggers control: none | bef | lesp");
-  cli.option("preset", o.preset, "resolution: quick (128 cells/c, 5 levels) | default (256, 6) | fine (512, 7)");
-  cli.option("cells-per-chord", o.cells_per_chord, "finest-level cells per chord (0: the preset's)");
-  cli.option("levels", o.levels, "grid levels (0: the preset's)");
+  cli.option("preset", o.preset,
+             "resolution: quick (128 cells/c on the airfoil, 5 levels, 2 nose levels: 512 at the nose) | default "
+             "(256, 6, 2: 1024) | fine (512, 7, 2: 2048)");
+  cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the airfoil's level (0: the preset's)");
+  cli.option("levels", o.levels, "levels from the airfoil's outwards (0: the preset's)");
+  o.nose.add_flags(cli, "finer levels round the swept leading edge, each 2x finer, [0, 4] (-1: the preset's; 0: none)");
   cli.option("domain", o.domain, "side of the square domain in chords (0: 40)");
   cli.option("naca", o.naca, "symmetric NACA 4-digit section (00xx)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");
@@ -291,6 +302,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (o.cells_per_chord != 0 && (o.cells_per_chord < 16 || o.cells_per_chord > 8192))
     cli.fail("--cells-per-chord", "must be 0 or in [16, 8192]");
   if (o.levels != 0 && (o.levels < 1 || o.levels > 10)) cli.fail("--levels", "must be 0 or in [1, 10]");
+
   if (o.domain != 0 && !(o.domain >= 4 && o.domain <= 1000)) cli.fail("--domain", "must be 0 or in [4, 1000] chords");
   if (o.naca.size() != 4 || o.naca.substr(0, 2) != "00")
     cli.fail("--naca", "must be a symmetric 4-digit section 00xx, got '" + o.naca + "'");
@@ -306,6 +318,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
+  o.nose.check(cli, o.sensors, true);
   o.check_run_flags(cli, o.t_end);
   std::vector<double> snap_alphas, snap_times;
   if (!parse_list(o.snapshot_alphas, snap_alphas)) cli.fail("--snapshot-alphas", "must be numbers separated by commas");
@@ -331,6 +344,9 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   spec.ma = o.ma;
   spec.cells_per_chord = o.cells_per_chord ? o.cells_per_chord : preset->cells_per_chord;
   spec.levels = o.levels ? o.levels : preset->levels;
+  o.nose.apply(spec, preset->nose_levels);
+  if (bodyflow::finest_cells_per_chord(spec) > 16384)
+    cli.fail("--nose-levels", "more than 16384 cells per chord at the nose");
   spec.domain = o.domain ? o.domain : 40;
   spec.pad = 0.08;
   spec.margin = 0.25;
@@ -362,7 +378,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   }
   setup.wall_fade = o.wall_fade;
   {
-    const double steps = o.t_end * spec.cells_per_chord / bodyflow::lattice_velocity(spec);
+    const double steps = o.t_end * bodyflow::finest_cells_per_chord(spec) / bodyflow::lattice_velocity(spec);
     if (steps > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
   }
   geometry::Pose pose = setup.body.pose();

@@ -6,6 +6,7 @@
 // in wind axes (lift normal to the free stream), cm about the quarter chord, nose-up
 // positive, all over q c (q c^2 for cm) with q = rho U^2 / 2 (DESIGN.md §2). Snapshot
 // coordinates are relative to the pivot (the quarter chord).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -37,12 +38,13 @@ struct Options : run::RunFlags {
   std::string real = LBSTALL_DEFAULT_REAL;
   double t_end = 20, sample_every = 0.02, snapshot_every = 0;
   bodyflow::SensorOptions sensors;
+  bodyflow::NoseOptions nose{0};
 };
 
 template <typename T>
 int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t) {
   auto flow = bodyflow::make_flow<T>(cli, setup, "--pad", "--cells-per-chord");
-  const double N = o.cells_per_chord, U = o.ma * std::sqrt(d2q9::cs2), q = 0.5 * U * U * N;
+  const double N = double(o.cells_per_chord << o.nose.levels), U = o.ma * std::sqrt(d2q9::cs2), q = 0.5 * U * U * N;
   const int per = flow->fine_steps_per_advance();
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
@@ -51,6 +53,9 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
   run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, steps_per_t / per);
   const boundary::Surface surface =
       boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
+  if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
+      !why.empty())
+    cli.fail(o.nose.levels > 0 ? "--nose-xi" : "--pad", why);
   bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, flow->body().pose().pivot);
   // What a checkpoint holds: the flow, the loop's position, what the run file holds.
   long k0 = 0;
@@ -138,10 +143,11 @@ int main(int argc, char** argv) {
   cli.option("alpha", o.alpha, "angle of attack in degrees, (-90, 90)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");
   cli.option("ma", o.ma, "Mach number U / c_s, (0, 0.3)");
-  cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the finest level (>= 16)");
-  cli.option("levels", o.levels, "grid levels, [1, 8]");
+  cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the airfoil's level (>= 16)");
+  cli.option("levels", o.levels, "levels from the airfoil's outwards, [1, 8]");
+  o.nose.add_flags(cli, "finer levels round the leading edge, each 2x finer, [0, 4] (0: none)");
   cli.option("domain", o.domain, "side of the square domain in chords (the pivot at its centre)");
-  cli.option("pad", o.pad, "finest region beyond the airfoil, chords");
+  cli.option("pad", o.pad, "the airfoil's level beyond the airfoil, chords");
   cli.option("level-margin", o.margin, "each coarser region beyond the finer one, chords");
   cli.option("sponge", o.sponge, "sponge width on the outflow, top and bottom, chords (0: none)");
   cli.option("collision", o.collision, "collision operator: bgk | rr | kbc");
@@ -167,10 +173,12 @@ int main(int argc, char** argv) {
   if (!parse_collision(o.collision, kind)) cli.fail("--collision", "must be bgk, rr or kbc, got '" + o.collision + "'");
   if (o.real != "float" && o.real != "double") cli.fail("--real", "must be float or double, got '" + o.real + "'");
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
-  if (o.t_end * o.cells_per_chord / (o.ma * std::sqrt(d2q9::cs2)) > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
+  if (o.t_end * (o.cells_per_chord << std::clamp(o.nose.levels, 0, 4)) / (o.ma * std::sqrt(d2q9::cs2)) > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
+  o.nose.check(cli, o.sensors, false);
+  if ((o.cells_per_chord << o.nose.levels) > 16384) cli.fail("--nose-levels", "more than 16384 cells per chord at the nose");
   o.check_run_flags(cli, o.t_end);
 
   bodyflow::AirfoilSpec spec;
@@ -180,6 +188,7 @@ int main(int argc, char** argv) {
   spec.ma = o.ma;
   spec.cells_per_chord = o.cells_per_chord;
   spec.levels = o.levels;
+  o.nose.apply(spec, 0);
   spec.domain = o.domain;
   spec.pad = o.pad;
   spec.margin = o.margin;
@@ -191,7 +200,7 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     cli.fail_from(e, "--levels");
   }
-  const double steps_per_t = o.cells_per_chord / bodyflow::lattice_velocity(spec);
+  const double steps_per_t = bodyflow::finest_cells_per_chord(spec) / bodyflow::lattice_velocity(spec);
   return run::guarded("static_airfoil", [&] {
     return o.real == "float" ? run<float>(o, cli, s, steps_per_t) : run<double>(o, cli, s, steps_per_t);
   });

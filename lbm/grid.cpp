@@ -1,5 +1,6 @@
 #include "lbm/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -72,11 +73,15 @@ struct Grid<T>::Interface {
     int i, j;                 // fine ghost cell
     std::int32_t offset[16];  // tap t: first value of its cell in the buffers
     T weight[16];             // tensor-product cubic Lagrange weight of tap t
+    float px, py;             // its centre in stencil units (tap t at (t % 4, t / 4))
   };
   std::vector<Ghost> ghosts;
   std::vector<T> prev, now, next;  // coarse pre-collision states at t - 1, t, t + 1
   std::vector<T> blend;            // their mix at the time a prolongation needs
   bool has_prev = false;
+  // Bodies across the interface: gathered cells solid at t and t + 1, and the ghosts whose
+  // stencil holds one of them (they take the fluid-only fallback this coarse step).
+  std::vector<std::uint8_t> solid_now, solid_next, fallback;
 };
 
 template <typename T>
@@ -133,7 +138,7 @@ Grid<T>::Grid(const GridSpec& spec) {
     // sits at coarse-centre index a + (i + 1/2)/2 - 1/2.
     // Along the interface the stencil is centred; across it, one-sided on the outer rings
     // (the covered side holds valid data in its first ring only).
-    auto stencil = [](int base, int i, int n_fine, int n_coarse, int w0, int (&idx)[4], double (&w)[4]) {
+    auto stencil = [](int base, int i, int n_fine, int n_coarse, int w0, int (&idx)[4], double (&w)[4]) -> double {
       const double s = base + (i + 0.5) / 2 - 0.5;
       int first;
       if (i < 0)
@@ -150,6 +155,7 @@ Grid<T>::Grid(const GridSpec& spec) {
         w[k] = lk;
         idx[k] = first + k - w0;
       }
+      return p;
     };
     for (int j = -1; j <= f.ny; ++j)
       for (int i = -1; i <= f.nx; ++i) {
@@ -159,8 +165,8 @@ Grid<T>::Grid(const GridSpec& spec) {
         g.j = j;
         int xs[4], ys[4];
         double wx[4], wy[4];
-        stencil(I.a, i, f.nx, I.nxc, wx0, xs, wx);
-        stencil(I.b, j, f.ny, I.nyc, wy0, ys, wy);
+        g.px = static_cast<float>(stencil(I.a, i, f.nx, I.nxc, wx0, xs, wx));
+        g.py = static_cast<float>(stencil(I.b, j, f.ny, I.nyc, wy0, ys, wy));
         for (int t = 0; t < 16; ++t) {
           const std::int32_t c = compact[static_cast<std::size_t>(ys[t / 4]) * wnx + xs[t % 4]];
           if (c < 0) throw std::logic_error("grid: prolongation stencil leaves the gathered rings");
@@ -169,6 +175,8 @@ Grid<T>::Grid(const GridSpec& spec) {
         }
         I.ghosts.push_back(g);
       }
+    I.solid_now.assign(I.gathered.size(), 0);
+    I.solid_next = I.solid_now;
     levels_[l].fine = std::move(in);
   }
 }
@@ -211,6 +219,30 @@ void Grid<T>::restrict_to_coarse(int l) {
   // cell, half the fine reads of the direct 4x4 sum.
   constexpr T w[4] = {T(-1) / 16, T(9) / 16, T(9) / 16, T(-1) / 16};
   constexpr int r = kRestrictionDepth;
+  // A body across the interface (notes in grid.hpp): false where the coarse cell keeps its
+  // own state; else `sum` holds what it gets.
+  const bool bodies = levels_[l - 1].solid || levels_[l].solid;
+  auto fluid_only = [&](int cx, int cy, T (&sum)[d2q9::Q]) {
+    if (solid(l, cx, cy)) return false;
+    const int fx0 = 2 * (cx - I.a), fy0 = 2 * (cy - I.b);
+    bool any = false;
+    for (int dy = -1; dy <= 2; ++dy)
+      for (int dx = -1; dx <= 2; ++dx) any = any || solid(l - 1, fx0 + dx, fy0 + dy);
+    if (!any) return true;
+    T acc[d2q9::Q] = {};
+    int n = 0;
+    for (int dy = 0; dy <= 1; ++dy)
+      for (int dx = 0; dx <= 1; ++dx) {
+        if (solid(l - 1, fx0 + dx, fy0 + dy)) continue;
+        T g[d2q9::Q];
+        fine.load(fx0 + dx, fy0 + dy, g);
+        for (int i = 0; i < d2q9::Q; ++i) acc[i] += g[i];
+        ++n;
+      }
+    if (n == 0) return false;
+    for (int i = 0; i < d2q9::Q; ++i) sum[i] = acc[i] / T(n);
+    return true;
+  };
   // One edge: coarse cells c0..c1 along it, at coarse position `across`; `horizontal` edges
   // run along x. fine_at(along, across_fine) maps to fine cell coordinates.
   auto edge = [&](bool horizontal, int across, int c0, int c1) {
@@ -237,6 +269,7 @@ void Grid<T>::restrict_to_coarse(int l) {
       const int first = 2 * (c - origin_along) - 1 - f0;
       for (int k = 0; k < 4; ++k)
         for (int i = 0; i < d2q9::Q; ++i) sum[i] += w[k] * sums[static_cast<std::size_t>(first + k) * d2q9::Q + i];
+      if (bodies && !(horizontal ? fluid_only(c, across, sum) : fluid_only(across, c, sum))) continue;
       rescale_non_equilibrium(sum, I.to_coarse);
       if (horizontal)
         coarse.store(c, across, sum);
@@ -266,6 +299,28 @@ void Grid<T>::gather_coarse(int l, std::vector<T>& buffer) {
 }
 
 template <typename T>
+void Grid<T>::mark_solid_taps(int l, std::vector<std::uint8_t>& flags) {
+  Interface& I = *levels_[l].fine;
+  if (!levels_[l].solid) {
+    std::fill(flags.begin(), flags.end(), std::uint8_t(0));
+  } else {
+    for (std::size_t c = 0; c < I.gathered.size(); ++c) flags[c] = solid(l, I.gathered[c][0], I.gathered[c][1]);
+  }
+  // The ghosts whose stencil holds a cell solid at t or t + 1 (computed once the t + 1
+  // flags are known; none at all where no gathered cell is solid).
+  I.fallback.clear();
+  bool any = false;
+  for (std::size_t c = 0; c < flags.size() && !any; ++c) any = flags[c] || I.solid_now[c];
+  if (!any) return;
+  I.fallback.assign(I.ghosts.size(), 0);
+  for (std::size_t k = 0; k < I.ghosts.size(); ++k)
+    for (int t = 0; t < 16; ++t) {
+      const std::size_t c = static_cast<std::size_t>(I.ghosts[k].offset[t] / kCellStride);
+      if (flags[c] || I.solid_now[c]) I.fallback[k] = 1;
+    }
+}
+
+template <typename T>
 void Grid<T>::prolong_to_fine(int l, bool half_step) {
   Interface& I = *levels_[l].fine;
   Block<T>& fine = *levels_[l - 1].block;
@@ -288,16 +343,49 @@ void Grid<T>::prolong_to_fine(int l, bool half_step) {
   for (std::ptrdiff_t k = 0; k < nv; ++k) blend[k] = wp * prev[k] + wt * now[k] + wn * next[k];
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(I.ghosts.size());
   const T to_fine = I.to_fine;
+  // A ghost next to a body (notes in grid.hpp): bilinear hats around its centre over the
+  // fluid taps, renormalised; else the nearest fluid tap; else (inside the body) the cubic.
+  auto fluid_only_prolongation = [&](const typename Interface::Ghost& gh, T (&acc)[kCellStride]) {
+    auto tap_solid = [&](int t) {
+      const std::size_t c = static_cast<std::size_t>(gh.offset[t] / kCellStride);
+      return I.solid_now[c] || I.solid_next[c];
+    };
+    double wsum = 0, nearest_d2 = INFINITY;
+    int nearest = -1;
+    double w[16];
+    for (int t = 0; t < 16; ++t) {
+      w[t] = 0;
+      if (tap_solid(t)) continue;
+      const double dx = gh.px - t % 4, dy = gh.py - t / 4;
+      w[t] = std::max(0.0, 1 - std::abs(dx)) * std::max(0.0, 1 - std::abs(dy));
+      wsum += w[t];
+      if (dx * dx + dy * dy < nearest_d2) nearest_d2 = dx * dx + dy * dy, nearest = t;
+    }
+    if (!(wsum > 1e-6)) {
+      for (int t = 0; t < 16; ++t) w[t] = t == nearest ? 1 : 0;
+      wsum = 1;
+    }
+    for (int t = 0; t < 16; ++t) {
+      const T wt = static_cast<T>(nearest < 0 ? gh.weight[t] : w[t] / wsum);
+      if (wt == T(0)) continue;
+      const T* cell = blend + gh.offset[t];
+      for (int i = 0; i < kCellStride; ++i) acc[i] += wt * cell[i];
+    }
+  };
   with_collision<T>(levels_[l - 1].relax, [&](const auto& collide) {
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t c = 0; c < n; ++c) {
       const auto& gh = I.ghosts[c];
       // Whole padded cells: one or two full-width vector FMAs per tap.
       T acc[kCellStride] = {};
-      for (int t = 0; t < 16; ++t) {
-        const T* cell = blend + gh.offset[t];
+      if (!I.fallback.empty() && I.fallback[c]) {
+        fluid_only_prolongation(gh, acc);
+      } else {
+        for (int t = 0; t < 16; ++t) {
+          const T* cell = blend + gh.offset[t];
 #pragma omp simd
-        for (int i = 0; i < kCellStride; ++i) acc[i] += gh.weight[t] * cell[i];
+          for (int i = 0; i < kCellStride; ++i) acc[i] += gh.weight[t] * cell[i];
+        }
       }
       T g[d2q9::Q];
       for (int i = 0; i < d2q9::Q; ++i) g[i] = acc[i];
@@ -326,18 +414,23 @@ void Grid<T>::advance(int l) {
   advance(l - 1);
   step_level(l);
   gather_coarse(l, I.next);
+  mark_solid_taps(l, I.solid_next);
   prolong_to_fine(l, false);
   advance(l - 1);
   prolong_to_fine(l, true);
   std::swap(I.prev, I.now);
   std::swap(I.now, I.next);
+  std::swap(I.solid_now, I.solid_next);
   I.has_prev = true;
 }
 
 template <typename T>
 void Grid<T>::advance() {
   if (!started_) {
-    for (int l = 1; l < levels(); ++l) gather_coarse(l, levels_[l].fine->now);
+    for (int l = 1; l < levels(); ++l) {
+      gather_coarse(l, levels_[l].fine->now);
+      mark_solid_taps(l, levels_[l].fine->solid_now);
+    }
     started_ = true;
   }
   advance(levels() - 1);
@@ -383,6 +476,7 @@ void Grid<T>::save_state(io::StateWriter& out) const {
       out.put(lev.fine->prev);
       out.put(lev.fine->now);
       out.put(std::uint8_t(lev.fine->has_prev));
+      out.put(lev.fine->solid_now);
     }
   }
   out.put(std::uint8_t(started_));
@@ -403,6 +497,7 @@ void Grid<T>::load_state(io::StateReader& in) {
       in.get_exact(lev.fine->prev, lev.fine->prev.size(), "a coupling buffer");
       in.get_exact(lev.fine->now, lev.fine->now.size(), "a coupling buffer");
       lev.fine->has_prev = in.get<std::uint8_t>() != 0;
+      in.get_exact(lev.fine->solid_now, lev.fine->solid_now.size(), "the coupling's solid marks");
     }
   }
   started_ = in.get<std::uint8_t>() != 0;

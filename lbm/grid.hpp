@@ -20,6 +20,15 @@
 //      half) and at t + 1/2 (quadratic in time through t - 1, t, t + 1), collided with the
 //      fine operator;
 //   5. the fine level does its second step.
+// Bodies across an interface (Grid::set_solid_cells): where a level's cells are solid the
+// coupling reads fluid data only. A restricted coarse cell that is solid keeps its own
+// (coarse-dynamics) state; one whose 4x4 fine stencil holds a solid cell gets the mean of
+// the fluid cells among its own 2x2 fine cells (second order in space, not third). A fine
+// ghost whose 4x4 coarse stencil holds a coarse cell solid at t or t + 1 gets the bilinear
+// interpolation renormalised over the fluid cells of the 2x2 coarse cells around it (first
+// order next to the wall; zeroth where only one of them is fluid), or the nearest fluid
+// cell of the stencil; a ghost with no fluid cell in its stencil lies inside the body and
+// keeps the cubic value (the fine walls' links overwrite what it streams into the fluid).
 // Why this scheme: it needs no overlap beyond a few coarse rings, every level keeps the
 // in-place AA kernel unchanged (coupling only sets post-collision states where the next
 // streaming reads them, Block::set_post_collision), and it is second order in space and
@@ -28,6 +37,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -126,6 +136,12 @@ class Grid {
   void set_step_hook(std::function<void(int level)> hook) { hook_ = std::move(hook); }
   long coarse_steps() const { return coarse_steps_; }
 
+  // Which cells of level l a body occupies: nx * ny bytes, row-major over the level's
+  // interior cells, non-zero where solid (boundary::WallBoundary's tags), owned and kept
+  // current by the caller (its step hook). The coupling stencils then read fluid cells
+  // only (see the notes at the top). nullptr: the level has no solid cells.
+  void set_solid_cells(int l, const std::uint8_t* solid) { levels_[l].solid = solid; }
+
   // Checkpoints, between two advance() calls: every level's populations and the coupling
   // state that outlives a coarse step (the previous coarse time levels), so that a loaded
   // grid continues bitwise as the saved one would. Loading refuses another layout.
@@ -146,7 +162,13 @@ class Grid {
     Relaxation relax;
     std::unique_ptr<Block<T>> block;
     std::unique_ptr<Interface> fine;  // coupling to level l - 1, null on level 0
+    const std::uint8_t* solid = nullptr;  // set_solid_cells
   };
+  bool solid(int l, int x, int y) const {
+    const Level& lev = levels_[l];
+    return lev.solid && lev.solid[static_cast<std::size_t>(y) * lev.rect.nx + x] != 0;
+  }
+  void mark_solid_taps(int l, std::vector<std::uint8_t>& flags);
   void advance(int l);
   void step_level(int l);
   void restrict_to_coarse(int l);

@@ -41,7 +41,7 @@ XdmfGrid write_snapshot(H5File& file, const std::string& group, const Block<T>& 
 
 template <typename T>
 std::vector<XdmfGrid> write_grid_snapshot(H5File& file, const std::string& group, const Grid<T>& grid, double t,
-                                          const Scales& finest, const std::vector<double>* finest_fluid) {
+                                          const Scales& finest, const std::vector<std::vector<double>>* fluid) {
   std::vector<XdmfGrid> grids;
   for (int l = 0; l < grid.levels(); ++l) {
     const Block<T>& b = grid.block(l);
@@ -56,7 +56,7 @@ std::vector<XdmfGrid> write_grid_snapshot(H5File& file, const std::string& group
       for (int x = 0; x < b.nx(); ++x) {
         const std::size_t k = static_cast<std::size_t>(y) * b.nx() + x;
         mask[k] = grid.covered(l, x, y) ? 0 : 1;
-        if (l == 0 && finest_fluid) mask[k] *= (*finest_fluid)[k];
+        if (fluid && l < static_cast<int>(fluid->size()) && !(*fluid)[l].empty()) mask[k] *= (*fluid)[l][k];
       }
     const std::string lg = group + "/level_" + std::to_string(l);
     grids.push_back(write_snapshot(file, lg, b, t, s, &mask));
@@ -72,9 +72,9 @@ template XdmfGrid write_snapshot(H5File&, const std::string&, const Block<float>
 template XdmfGrid write_snapshot(H5File&, const std::string&, const Block<double>&, double, const Scales&,
                                  const std::vector<double>*);
 template std::vector<XdmfGrid> write_grid_snapshot(H5File&, const std::string&, const Grid<float>&, double,
-                                                   const Scales&, const std::vector<double>*);
+                                                   const Scales&, const std::vector<std::vector<double>>*);
 template std::vector<XdmfGrid> write_grid_snapshot(H5File&, const std::string&, const Grid<double>&, double,
-                                                   const Scales&, const std::vector<double>*);
+                                                   const Scales&, const std::vector<std::vector<double>>*);
 
 void save_xdmf_grids(StateWriter& out, const std::vector<XdmfGrid>& grids) {
   out.section("xdmf grids");

@@ -31,10 +31,11 @@ XdmfGrid write_snapshot(H5File& file, const std::string& group, const Block<T>& 
 // uy, vorticity, mask and the attributes t, origin, spacing, level. `finest` gives the
 // scales of level 0 and the position of the domain origin (corner of cell (0, 0) of every
 // level). Returns the levels' XDMF grids (one spatial collection in the sidecar). With
-// `finest_fluid` (1 fluid, 0 solid, row-major over level 0) solid cells get mask 0 too.
+// `fluid` (per level: 1 fluid, 0 solid, row-major; empty for a level without walls) solid
+// cells get mask 0 too.
 template <typename T>
 std::vector<XdmfGrid> write_grid_snapshot(H5File& file, const std::string& group, const Grid<T>& grid, double t,
-                                          const Scales& finest, const std::vector<double>* finest_fluid = nullptr);
+                                          const Scales& finest, const std::vector<std::vector<double>>* fluid = nullptr);
 
 // The sidecar's grid list in a checkpoint (cases/checkpoint.hpp), and back.
 void save_xdmf_grids(StateWriter& out, const std::vector<XdmfGrid>& grids);
