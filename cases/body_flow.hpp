@@ -133,7 +133,7 @@ class BodyFlow {
       lw.spreader.steps = spreading_steps_;
       lw.wall.set_ownership(ownership(l));
       lw.wall.place(walls_of(body_, l));
-      grid_.set_solid_cells(l, lw.wall.solid_cells());
+      grid_.set_body(l, lw.wall.solid_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
       links_ += lw.wall.links().size();
     }
     if (links_ == 0) throw SetupError(SetupError::Kind::no_links, "too coarse: the body cuts no lattice link");
@@ -396,6 +396,15 @@ class BodyFlow {
       o.hx0 = a + e, o.hy0 = b + e, o.hx1 = a + f.nx / 2 - e, o.hy1 = b + f.ny / 2 - e;
     }
     return o;
+  }
+
+  // Signed distance (level-l cells, > 0 in the fluid) from a point to the walls level l
+  // has now, for the coupling's fluid weights: the level function over its gradient.
+  double wall_distance(int l, double x, double y) const {
+    const boundary::Walls& w = levels_[l]->wall.walls();
+    const double gx = w.level(x + 0.5, y) - w.level(x - 0.5, y), gy = w.level(x, y + 0.5) - w.level(x, y - 0.5);
+    const double g = std::hypot(gx, gy);
+    return g > 0 ? w.level(x, y) / g : w.level(x, y);
   }
 
   // Whether level l must hold the body (class notes).
@@ -674,6 +683,7 @@ std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const
 // level grows to hold them). The body then lies on every level it touches (BodyFlow), and
 // the stall sensors read the nose on the finest. Lengths in chords, angles in radians.
 // Throws std::invalid_argument starting with the name of the flag to blame.
+inline constexpr int kMaxNoseLevels = 5;
 struct AirfoilSpec {
   std::string naca = "0012";
   double alpha_min = 0, alpha_max = 0;
@@ -711,7 +721,7 @@ inline AirfoilSpec pitching_study_spec() {
 inline double lattice_velocity(const AirfoilSpec& a) { return a.ma * std::sqrt(d2q9::cs2); }
 
 inline Setup airfoil_setup(const AirfoilSpec& a) {
-  if (a.nose_levels < 0 || a.nose_levels > 4) throw std::invalid_argument("--nose-levels: must be in [0, 4]");
+  if (a.nose_levels < 0 || a.nose_levels > kMaxNoseLevels) throw std::invalid_argument("--nose-levels: must be in [0, 5]");
   if (a.nose_levels > 0 && !(a.nose_xi > 0 && a.nose_xi <= 0.5))
     throw std::invalid_argument("--nose-xi: must be in (0, 0.5] chords");
   if (a.nose_levels > 0 && !(a.nose_pad >= 0 && a.nose_pad <= 0.5))
@@ -839,8 +849,8 @@ struct NoseOptions {
     cli.option("wake", wake, "the airfoil's level beyond the trailing edge, chords, [0, 5]");
   }
   void check(const cli::Parser& cli, const SensorOptions& sensors, bool preset_default) const {
-    if (levels < (preset_default ? -1 : 0) || levels > 4)
-      cli.fail("--nose-levels", preset_default ? "must be -1 (the preset's) or in [0, 4]" : "must be in [0, 4]");
+    if (levels < (preset_default ? -1 : 0) || levels > kMaxNoseLevels)
+      cli.fail("--nose-levels", preset_default ? "must be -1 (the preset's) or in [0, 5]" : "must be in [0, 5]");
     if (!(xi > 0 && xi <= 0.5)) cli.fail("--nose-xi", "must be in (0, 0.5] chords");
     if (!(pad >= 0 && pad <= 0.5)) cli.fail("--nose-pad", "must be in [0, 0.5] chords");
     if (!(wake >= 0 && wake <= 5)) cli.fail("--wake", "must be in [0, 5] chords");

@@ -258,7 +258,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
              "(256, 6, 2: 1024) | fine (512, 7, 2: 2048)");
   cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the airfoil's level (0: the preset's)");
   cli.option("levels", o.levels, "levels from the airfoil's outwards (0: the preset's)");
-  o.nose.add_flags(cli, "finer levels round the swept leading edge, each 2x finer, [0, 4] (-1: the preset's; 0: none)");
+  o.nose.add_flags(cli, "finer levels round the swept leading edge, each 2x finer, [0, 5] (-1: the preset's; 0: none)");
   cli.option("domain", o.domain, "side of the square domain in chords (0: 40)");
   cli.option("naca", o.naca, "symmetric NACA 4-digit section (00xx)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");

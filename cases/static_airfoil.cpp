@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
   cli.option("ma", o.ma, "Mach number U / c_s, (0, 0.3)");
   cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the airfoil's level (>= 16)");
   cli.option("levels", o.levels, "levels from the airfoil's outwards, [1, 8]");
-  o.nose.add_flags(cli, "finer levels round the leading edge, each 2x finer, [0, 4] (0: none)");
+  o.nose.add_flags(cli, "finer levels round the leading edge, each 2x finer, [0, 5] (0: none)");
   cli.option("domain", o.domain, "side of the square domain in chords (the pivot at its centre)");
   cli.option("pad", o.pad, "the airfoil's level beyond the airfoil, chords");
   cli.option("level-margin", o.margin, "each coarser region beyond the finer one, chords");
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   if (!parse_collision(o.collision, kind)) cli.fail("--collision", "must be bgk, rr or kbc, got '" + o.collision + "'");
   if (o.real != "float" && o.real != "double") cli.fail("--real", "must be float or double, got '" + o.real + "'");
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
-  if (o.t_end * (o.cells_per_chord << std::clamp(o.nose.levels, 0, 4)) / (o.ma * std::sqrt(d2q9::cs2)) > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
+  if (o.t_end * (o.cells_per_chord << std::clamp(o.nose.levels, 0, bodyflow::kMaxNoseLevels)) / (o.ma * std::sqrt(d2q9::cs2)) > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
   if (!(o.sample_every > 0 && o.sample_every <= o.t_end)) cli.fail("--sample-every", "must be in (0, --t-end]");
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);

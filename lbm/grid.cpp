@@ -56,6 +56,12 @@ std::vector<LevelRect> nested_rects(const NestedLayout& p) {
   return rects;
 }
 
+// Bodies across an interface (notes in grid.hpp): the distance (cells) over which a
+// stencil cell's fluid weight rises from 0 at the wall to 1, and the floor that keeps
+// every fluid cell of a stencil in the fallback.
+inline constexpr double kWallRamp = 1.0;
+inline constexpr double kFallbackFloor = 1.0 / 16;
+
 // Values per cell in the prolongation buffers: the nine populations padded to 16, so a
 // tap is whole vectors (a 9-wide loop vectorized into shuffles and ran slower in float).
 inline constexpr int kCellStride = 16;
@@ -79,9 +85,10 @@ struct Grid<T>::Interface {
   std::vector<T> prev, now, next;  // coarse pre-collision states at t - 1, t, t + 1
   std::vector<T> blend;            // their mix at the time a prolongation needs
   bool has_prev = false;
-  // Bodies across the interface: gathered cells solid at t and t + 1, and the ghosts whose
-  // stencil holds one of them (they take the fluid-only fallback this coarse step).
-  std::vector<std::uint8_t> solid_now, solid_next, fallback;
+  // Bodies across the interface: the fluid weights of the gathered cells at t and t + 1,
+  // and the ghosts whose stencil holds one below 1 (fluid-only transfer this coarse step).
+  std::vector<float> phi_now, phi_next;
+  std::vector<std::uint8_t> fallback;
 };
 
 template <typename T>
@@ -175,8 +182,8 @@ Grid<T>::Grid(const GridSpec& spec) {
         }
         I.ghosts.push_back(g);
       }
-    I.solid_now.assign(I.gathered.size(), 0);
-    I.solid_next = I.solid_now;
+    I.phi_now.assign(I.gathered.size(), 1.0f);
+    I.phi_next = I.phi_now;
     levels_[l].fine = std::move(in);
   }
 }
@@ -220,27 +227,34 @@ void Grid<T>::restrict_to_coarse(int l) {
   constexpr T w[4] = {T(-1) / 16, T(9) / 16, T(9) / 16, T(-1) / 16};
   constexpr int r = kRestrictionDepth;
   // A body across the interface (notes in grid.hpp): false where the coarse cell keeps its
-  // own state; else `sum` holds what it gets.
-  const bool bodies = levels_[l - 1].solid || levels_[l].solid;
+  // own state; else `sum` (the cubic value on entry) holds what it gets.
+  const bool bodies = levels_[l - 1].solid != nullptr;
   auto fluid_only = [&](int cx, int cy, T (&sum)[d2q9::Q]) {
-    if (solid(l, cx, cy)) return false;
-    const int fx0 = 2 * (cx - I.a), fy0 = 2 * (cy - I.b);
-    bool any = false;
-    for (int dy = -1; dy <= 2; ++dy)
-      for (int dx = -1; dx <= 2; ++dx) any = any || solid(l - 1, fx0 + dx, fy0 + dy);
-    if (!any) return true;
-    T acc[d2q9::Q] = {};
-    int n = 0;
-    for (int dy = 0; dy <= 1; ++dy)
-      for (int dx = 0; dx <= 1; ++dx) {
-        if (solid(l - 1, fx0 + dx, fy0 + dy)) continue;
-        T g[d2q9::Q];
-        fine.load(fx0 + dx, fy0 + dy, g);
-        for (int i = 0; i < d2q9::Q; ++i) acc[i] += g[i];
-        ++n;
-      }
-    if (n == 0) return false;
-    for (int i = 0; i < d2q9::Q; ++i) sum[i] = acc[i] / T(n);
+    const int fx0 = 2 * (cx - I.a) - 1, fy0 = 2 * (cy - I.b) - 1;  // first of the 4x4 fine cells
+    double phi[16], beta = 1;
+    for (int t = 0; t < 16; ++t) {
+      phi[t] = fluid_weight(l - 1, fx0 + t % 4, fy0 + t / 4);
+      beta = std::min(beta, phi[t]);
+    }
+    if (beta == 1) return true;
+    // The coarse centre sits at (1.5, 1.5) in stencil units: hats 1/4 on the inner 2x2.
+    double a[16], asum = 0;
+    for (int t = 0; t < 16; ++t) {
+      const double hat = std::max(0.0, 1 - std::abs(1.5 - t % 4)) * std::max(0.0, 1 - std::abs(1.5 - t / 4));
+      a[t] = (hat + kFallbackFloor) * phi[t];
+      asum += a[t];
+    }
+    if (!(asum > 0)) return false;
+    T fb[d2q9::Q] = {};
+    for (int t = 0; t < 16; ++t) {
+      if (a[t] == 0) continue;
+      T g[d2q9::Q];
+      fine.load(fx0 + t % 4, fy0 + t / 4, g);
+      for (int i = 0; i < d2q9::Q; ++i) fb[i] += static_cast<T>(a[t] / asum) * g[i];
+    }
+    // beta = 0: a stencil cell is solid, and the cubic value holds what it stored.
+    for (int i = 0; i < d2q9::Q; ++i)
+      sum[i] = beta > 0 ? static_cast<T>(beta) * sum[i] + static_cast<T>(1 - beta) * fb[i] : fb[i];
     return true;
   };
   // One edge: coarse cells c0..c1 along it, at coarse position `across`; `horizontal` edges
@@ -299,24 +313,43 @@ void Grid<T>::gather_coarse(int l, std::vector<T>& buffer) {
 }
 
 template <typename T>
-void Grid<T>::mark_solid_taps(int l, std::vector<std::uint8_t>& flags) {
+float Grid<T>::fluid_weight(int l, int x, int y) const {
+  const Level& lev = levels_[l];
+  if (!lev.solid) return 1;
+  if (solid(l, x, y)) return 0;
+  // No solid cell within two cells: the wall is more than kWallRamp away.
+  bool near = false;
+  for (int dy = -2; dy <= 2 && !near; ++dy)
+    for (int dx = -2; dx <= 2 && !near; ++dx) {
+      const int u = x + dx, v = y + dy;
+      near = u >= 0 && u < lev.rect.nx && v >= 0 && v < lev.rect.ny && solid(l, u, v);
+    }
+  if (!near) return 1;
+  const double s = std::clamp(lev.distance(x, y) / kWallRamp, 0.0, 1.0);
+  return static_cast<float>(s * s * (3 - 2 * s));
+}
+
+template <typename T>
+void Grid<T>::weigh_taps(int l, std::vector<float>& phi) {
   Interface& I = *levels_[l].fine;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(I.gathered.size());
   if (!levels_[l].solid) {
-    std::fill(flags.begin(), flags.end(), std::uint8_t(0));
+    std::fill(phi.begin(), phi.end(), 1.0f);
   } else {
-    for (std::size_t c = 0; c < I.gathered.size(); ++c) flags[c] = solid(l, I.gathered[c][0], I.gathered[c][1]);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < n; ++c) phi[c] = fluid_weight(l, I.gathered[c][0], I.gathered[c][1]);
   }
-  // The ghosts whose stencil holds a cell solid at t or t + 1 (computed once the t + 1
-  // flags are known; none at all where no gathered cell is solid).
+  // The ghosts whose stencil holds a weight below 1 at t or t + 1 (computed once the t + 1
+  // weights are known; none at all where every gathered cell has weight 1).
   I.fallback.clear();
   bool any = false;
-  for (std::size_t c = 0; c < flags.size() && !any; ++c) any = flags[c] || I.solid_now[c];
+  for (std::size_t c = 0; c < phi.size() && !any; ++c) any = phi[c] < 1 || I.phi_now[c] < 1;
   if (!any) return;
   I.fallback.assign(I.ghosts.size(), 0);
   for (std::size_t k = 0; k < I.ghosts.size(); ++k)
     for (int t = 0; t < 16; ++t) {
       const std::size_t c = static_cast<std::size_t>(I.ghosts[k].offset[t] / kCellStride);
-      if (flags[c] || I.solid_now[c]) I.fallback[k] = 1;
+      if (phi[c] < 1 || I.phi_now[c] < 1) I.fallback[k] = 1;
     }
 }
 
@@ -343,30 +376,21 @@ void Grid<T>::prolong_to_fine(int l, bool half_step) {
   for (std::ptrdiff_t k = 0; k < nv; ++k) blend[k] = wp * prev[k] + wt * now[k] + wn * next[k];
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(I.ghosts.size());
   const T to_fine = I.to_fine;
-  // A ghost next to a body (notes in grid.hpp): bilinear hats around its centre over the
-  // fluid taps, renormalised; else the nearest fluid tap; else (inside the body) the cubic.
+  // A ghost next to a body (notes in grid.hpp): the cubic weighted by beta, the rest by
+  // the fluid-weighted hats; inside the body (no fluid tap) the cubic alone.
   auto fluid_only_prolongation = [&](const typename Interface::Ghost& gh, T (&acc)[kCellStride]) {
-    auto tap_solid = [&](int t) {
+    double a[16], asum = 0, beta = 1;
+    for (int t = 0; t < 16; ++t) {
       const std::size_t c = static_cast<std::size_t>(gh.offset[t] / kCellStride);
-      return I.solid_now[c] || I.solid_next[c];
-    };
-    double wsum = 0, nearest_d2 = INFINITY;
-    int nearest = -1;
-    double w[16];
-    for (int t = 0; t < 16; ++t) {
-      w[t] = 0;
-      if (tap_solid(t)) continue;
-      const double dx = gh.px - t % 4, dy = gh.py - t / 4;
-      w[t] = std::max(0.0, 1 - std::abs(dx)) * std::max(0.0, 1 - std::abs(dy));
-      wsum += w[t];
-      if (dx * dx + dy * dy < nearest_d2) nearest_d2 = dx * dx + dy * dy, nearest = t;
+      const double phi = std::min(I.phi_now[c], I.phi_next[c]);
+      beta = std::min(beta, phi);
+      const double hat = std::max(0.0, 1 - std::abs(double(gh.px) - t % 4)) * std::max(0.0, 1 - std::abs(double(gh.py) - t / 4));
+      a[t] = (hat + kFallbackFloor) * phi;
+      asum += a[t];
     }
-    if (!(wsum > 1e-6)) {
-      for (int t = 0; t < 16; ++t) w[t] = t == nearest ? 1 : 0;
-      wsum = 1;
-    }
+    if (!(asum > 0)) beta = 1;
     for (int t = 0; t < 16; ++t) {
-      const T wt = static_cast<T>(nearest < 0 ? gh.weight[t] : w[t] / wsum);
+      const T wt = static_cast<T>(beta * gh.weight[t] + (asum > 0 ? (1 - beta) * a[t] / asum : 0.0));
       if (wt == T(0)) continue;
       const T* cell = blend + gh.offset[t];
       for (int i = 0; i < kCellStride; ++i) acc[i] += wt * cell[i];
@@ -414,13 +438,13 @@ void Grid<T>::advance(int l) {
   advance(l - 1);
   step_level(l);
   gather_coarse(l, I.next);
-  mark_solid_taps(l, I.solid_next);
+  weigh_taps(l, I.phi_next);
   prolong_to_fine(l, false);
   advance(l - 1);
   prolong_to_fine(l, true);
   std::swap(I.prev, I.now);
   std::swap(I.now, I.next);
-  std::swap(I.solid_now, I.solid_next);
+  std::swap(I.phi_now, I.phi_next);
   I.has_prev = true;
 }
 
@@ -429,7 +453,7 @@ void Grid<T>::advance() {
   if (!started_) {
     for (int l = 1; l < levels(); ++l) {
       gather_coarse(l, levels_[l].fine->now);
-      mark_solid_taps(l, levels_[l].fine->solid_now);
+      weigh_taps(l, levels_[l].fine->phi_now);
     }
     started_ = true;
   }
@@ -476,7 +500,7 @@ void Grid<T>::save_state(io::StateWriter& out) const {
       out.put(lev.fine->prev);
       out.put(lev.fine->now);
       out.put(std::uint8_t(lev.fine->has_prev));
-      out.put(lev.fine->solid_now);
+      out.put(lev.fine->phi_now);
     }
   }
   out.put(std::uint8_t(started_));
@@ -497,7 +521,7 @@ void Grid<T>::load_state(io::StateReader& in) {
       in.get_exact(lev.fine->prev, lev.fine->prev.size(), "a coupling buffer");
       in.get_exact(lev.fine->now, lev.fine->now.size(), "a coupling buffer");
       lev.fine->has_prev = in.get<std::uint8_t>() != 0;
-      in.get_exact(lev.fine->solid_now, lev.fine->solid_now.size(), "the coupling's solid marks");
+      in.get_exact(lev.fine->phi_now, lev.fine->phi_now.size(), "the coupling's fluid weights");
     }
   }
   started_ = in.get<std::uint8_t>() != 0;

@@ -20,15 +20,19 @@
 //      half) and at t + 1/2 (quadratic in time through t - 1, t, t + 1), collided with the
 //      fine operator;
 //   5. the fine level does its second step.
-// Bodies across an interface (Grid::set_solid_cells): where a level's cells are solid the
-// coupling reads fluid data only. A restricted coarse cell that is solid keeps its own
-// (coarse-dynamics) state; one whose 4x4 fine stencil holds a solid cell gets the mean of
-// the fluid cells among its own 2x2 fine cells (second order in space, not third). A fine
-// ghost whose 4x4 coarse stencil holds a coarse cell solid at t or t + 1 gets the bilinear
-// interpolation renormalised over the fluid cells of the 2x2 coarse cells around it (first
-// order next to the wall; zeroth where only one of them is fluid), or the nearest fluid
-// cell of the stencil; a ghost with no fluid cell in its stencil lies inside the body and
-// keeps the cubic value (the fine walls' links overwrite what it streams into the fluid).
+// Bodies across an interface (Grid::set_body): the coupling reads fluid data only, with
+// weights that are continuous in the wall's position, so that a moving wall changes what
+// crosses the interface smoothly (a switch of stencil as a cell changes tag made the
+// leading-edge sensors of a pitching airfoil step by several %). Each stencil cell s has a
+// fluid weight phi_s: 0 in a solid, smoothstep(d / kWallRamp) at a distance d from the wall
+// (1 from kWallRamp on). A transfer (a fine ghost from 4x4 coarse cells, a restricted coarse
+// cell from 4x4 fine cells) with beta = min_s phi_s is
+//   beta * (the cubic value) + (1 - beta) * sum_s a_s f_s / sum_s a_s,  a_s = (hat_s + 1/16) phi_s,
+// hat_s the bilinear weight of s (the fallback: first order next to the wall, zeroth where
+// one fluid cell is left; the 1/16 keeps every fluid cell of the stencil in, so the sum
+// does not vanish while any is fluid). With no fluid cell in the stencil a ghost lies
+// inside the body and keeps the cubic value (the fine walls' links overwrite what it
+// streams into the fluid), and a restricted cell keeps its own state.
 // Why this scheme: it needs no overlap beyond a few coarse rings, every level keeps the
 // in-place AA kernel unchanged (coupling only sets post-collision states where the next
 // streaming reads them, Block::set_post_collision), and it is second order in space and
@@ -136,11 +140,16 @@ class Grid {
   void set_step_hook(std::function<void(int level)> hook) { hook_ = std::move(hook); }
   long coarse_steps() const { return coarse_steps_; }
 
-  // Which cells of level l a body occupies: nx * ny bytes, row-major over the level's
-  // interior cells, non-zero where solid (boundary::WallBoundary's tags), owned and kept
-  // current by the caller (its step hook). The coupling stencils then read fluid cells
-  // only (see the notes at the top). nullptr: the level has no solid cells.
-  void set_solid_cells(int l, const std::uint8_t* solid) { levels_[l].solid = solid; }
+  // A body on level l: which of its cells are solid (nx * ny bytes, row-major over the
+  // level's interior cells, non-zero where solid: boundary::WallBoundary's tags, owned and
+  // kept current by the caller's step hook) and the signed distance to the wall (level-l
+  // cells, > 0 in the fluid) at a cell centre (x, y), which the coupling evaluates only at
+  // its stencil cells within two cells of a solid one. The coupling stencils then read
+  // fluid cells only (see the notes at the top). nullptr: the level has no solid cells.
+  void set_body(int l, const std::uint8_t* solid, std::function<double(double, double)> distance) {
+    levels_[l].solid = solid;
+    levels_[l].distance = std::move(distance);
+  }
 
   // Checkpoints, between two advance() calls: every level's populations and the coupling
   // state that outlives a coarse step (the previous coarse time levels), so that a loaded
@@ -162,13 +171,15 @@ class Grid {
     Relaxation relax;
     std::unique_ptr<Block<T>> block;
     std::unique_ptr<Interface> fine;  // coupling to level l - 1, null on level 0
-    const std::uint8_t* solid = nullptr;  // set_solid_cells
+    const std::uint8_t* solid = nullptr;  // set_body
+    std::function<double(double, double)> distance;
   };
   bool solid(int l, int x, int y) const {
     const Level& lev = levels_[l];
     return lev.solid && lev.solid[static_cast<std::size_t>(y) * lev.rect.nx + x] != 0;
   }
-  void mark_solid_taps(int l, std::vector<std::uint8_t>& flags);
+  float fluid_weight(int l, int x, int y) const;
+  void weigh_taps(int l, std::vector<float>& phi);
   void advance(int l);
   void step_level(int l);
   void restrict_to_coarse(int l);

@@ -15,15 +15,17 @@ using namespace lbstall;
 
 namespace {
 
-// A cylinder of diameter d cells in an nx x ny periodic box of fluid, which starts in
-// uniform motion at (ux, 0); the cylinder follows `motion` (null: at rest). Returns the
-// force f_x, a mean over every `every` steps, for `steps` steps. The wall cells fade as the
-// study's do (bodyflow::kMovingWallFade), the body at rest too.
-std::vector<double> cylinder_drag(int nx, int ny, double d, double x0, double ux, CollisionKind kind, double tau,
-                                  boundary::Refill refill, std::function<geometry::Pose(double)> motion,
-                                  long steps, int every, double spreading = 20) {
+// A cylinder of diameter d cells in a periodic box of fluid on the levels `rects` (finest
+// first, the last the whole box), which starts in uniform motion at (ux, 0); the cylinder,
+// centred at (x0, y0) finest cells, follows `motion` (null: at rest). Returns the force f_x
+// per finest step, a mean over every `every` coarsest steps, for `steps` coarsest steps. The
+// wall cells fade as the study's do (bodyflow::kMovingWallFade), the body at rest too.
+std::vector<double> cylinder_drag(const std::vector<LevelRect>& rects, double d, double x0, double y0, double ux,
+                                  CollisionKind kind, double tau, boundary::Refill refill,
+                                  std::function<geometry::Pose(double)> motion, long steps, int every,
+                                  double spreading = 20) {
   bodyflow::Setup s;
-  s.grid.rects = {LevelRect{0, 0, nx, ny}};
+  s.grid.rects = rects;
   s.grid.edge_x = s.grid.edge_y = Edge::periodic;
   s.grid.tau_finest = tau;
   s.grid.collision = kind;
@@ -33,10 +35,14 @@ std::vector<double> cylinder_drag(int nx, int ny, double d, double x0, double ux
   s.impulse_spreading_steps = spreading;
   s.wall_fade = bodyflow::kMovingWallFade;  // also at rest: both frames use one wall treatment
   geometry::Pose pose;
-  pose.pivot = {x0, 0.5 * ny + 0.2};
+  pose.pivot = {x0, y0};
   pose.pivot_xi = 0;
   pose.chord = d;
   s.body.set_pose(pose);
+  if (motion) {
+    // The poses of the run, for the levels the body must be on.
+    for (long k = 0; k <= 64; ++k) s.swept.push_back(motion(double(steps) * (1 << (rects.size() - 1)) * k / 64));
+  }
   s.motion = std::move(motion);
   bodyflow::BodyFlow<double> flow(s);
   std::vector<double> fx;
@@ -63,7 +69,8 @@ TEST(MovingBody, TranslatingCylinderMatchesFixedCylinderInAStream) {
   const double u = 0.05, tau = 0.6;
   const long steps = static_cast<long>(5 * d / u), window = static_cast<long>(0.5 * d / u);
   for (CollisionKind kind : {CollisionKind::rr, CollisionKind::kbc}) {
-    const auto fixed = cylinder_drag(nx, ny, d, 60.3, u, kind, tau, boundary::Refill::extrapolated, nullptr, steps, window);
+    const auto fixed = cylinder_drag({LevelRect{0, 0, nx, ny}}, d, 60.3, 0.5 * ny + 0.2, u, kind, tau,
+                                     boundary::Refill::extrapolated, nullptr, steps, window);
     geometry::Pose start;
     start.pivot = {200.3, 0.5 * ny + 0.2};
     start.pivot_xi = 0;
@@ -74,7 +81,8 @@ TEST(MovingBody, TranslatingCylinderMatchesFixedCylinderInAStream) {
       p.pivot_velocity = {-u, 0};
       return p;
     };
-    const auto trans = cylinder_drag(nx, ny, d, 200.3, 0, kind, tau, boundary::Refill::extrapolated, moving, steps, window);
+    const auto trans = cylinder_drag({LevelRect{0, 0, nx, ny}}, d, 200.3, 0.5 * ny + 0.2, 0, kind, tau,
+                                     boundary::Refill::extrapolated, moving, steps, window);
     const double q = 0.5 * u * u * d;
     double worst = 0;
     for (std::size_t k = 2; k < fixed.size(); ++k) {
@@ -85,6 +93,116 @@ TEST(MovingBody, TranslatingCylinderMatchesFixedCylinderInAStream) {
     }
     EXPECT_LT(worst, 0.01) << name(kind);
   }
+}
+
+TEST(MovingBody, CylinderAcrossALevelInterfaceIsGalileanAndBetweenItsResolutions) {
+  // A cylinder half inside a finer level (its upper half, the interface along its
+  // diameter): D = 20 coarse cells, 40 fine, U = 0.05, Re = 30 (tau 0.6 coarse, 0.7 fine),
+  // periodic box 240 x 120 coarse cells, the fine level a band 8 ... 232 x 60 ... 100 coarse
+  // cells wide, so the interface cuts the body along the whole path of the moving frame.
+  // The body lies on both levels (cases/body_flow.hpp), the coupling reads fluid cells only
+  // (lbm/grid.hpp), and each level reports the momentum exchange of its part of the wall.
+  // 1. Galilean invariance across the interface: at rest in fluid moving at U, and moving at
+  //    -U through fluid at rest, the drags in windows of 0.5 D/U after the first D/U agree
+  //    within 1% (as the single-level test above; what differs between the frames is the
+  //    same lattice error plus the cells the body crosses on both levels).
+  // 2. Consistency: the drag of the half-refined cylinder at rest lies between those of
+  //    the same cylinder on one level at 20 and at 40 cells per diameter (same Re), window
+  //    by window after the first D/U, with 0.2% of their difference as slack for
+  //    round-off-level ties (both single-level runs in the same box in diameters).
+  const int dc = 20, nxc = 240, nyc = 120;
+  const double u = 0.05, tau_c = 0.6, tau_f = 0.5 + 2 * (tau_c - 0.5);
+  const long steps = static_cast<long>(5 * dc / u);  // coarse steps
+  const int window = static_cast<int>(0.5 * dc / u);
+  const std::vector<LevelRect> patch = {LevelRect{16, 120, 448, 80}, LevelRect{0, 0, nxc, nyc}};
+  const double y0 = 120.2, q = 0.5 * u * u * (2 * dc);  // finest units
+  const auto kind = CollisionKind::rr;
+  const auto fixed = cylinder_drag(patch, 2 * dc, 120.6, y0, u, kind, tau_f, boundary::Refill::extrapolated, nullptr,
+                                   steps, window);
+  geometry::Pose start;
+  start.pivot = {400.6, y0};
+  start.pivot_xi = 0;
+  start.chord = 2 * dc;
+  auto moving = [start, u](double t) {
+    geometry::Pose p = start;
+    p.pivot[0] -= u * t;
+    p.pivot_velocity = {-u, 0};
+    return p;
+  };
+  const auto trans = cylinder_drag(patch, 2 * dc, 400.6, y0, 0, kind, tau_f, boundary::Refill::extrapolated, moving,
+                                   steps, window);
+  // One level each: coarse (D = 20, tau 0.6, every coarse step) and fine (D = 40, tau 0.7,
+  // two steps per coarse step, so the same windows in D/U); drags per finest step of each,
+  // made coefficients with their own q.
+  const auto coarse = cylinder_drag({LevelRect{0, 0, nxc, nyc}}, dc, 60.3, 60.1, u, kind, tau_c,
+                                    boundary::Refill::extrapolated, nullptr, steps, window);
+  const auto fine = cylinder_drag({LevelRect{0, 0, 2 * nxc, 2 * nyc}}, 2 * dc, 120.6, 120.2, u, kind, tau_f,
+                                  boundary::Refill::extrapolated, nullptr, 2 * steps, 2 * window);
+  const double qc = 0.5 * u * u * dc;
+  double worst = 0;
+  int outside = 0;
+  for (std::size_t k = 2; k < fixed.size(); ++k) {
+    const double rel = trans[k] / fixed[k] - 1;
+    const double a = coarse[k] / qc, b = fine[k] / q, lo = std::min(a, b), hi = std::max(a, b), slack = 0.002 * (hi - lo);
+    const bool between = fixed[k] / q >= lo - slack && fixed[k] / q <= hi + slack;
+    std::printf("t = %.1f D/U: cd half-refined at rest %.4f, moving %.4f (%+.2f%%); one level D = 20: %.4f, D = 40: "
+                "%.4f%s\n",
+                (k + 1) * 0.5, fixed[k] / q, trans[k] / q, 100 * rel, a, b, between ? "" : "  (not between)");
+    worst = std::max(worst, std::abs(rel));
+    outside += between ? 0 : 1;
+  }
+  EXPECT_LT(worst, 0.01);
+  EXPECT_EQ(outside, 0);
+}
+
+TEST(MovingBody, LevelCouplingReadsFluidCellsOnly) {
+  // A cylinder (D = 40 fine cells) at rest in a stream, half inside a finer level, as in
+  // the test above, with every solid cell of both levels set to NaN at the start. Solid
+  // cells are swept with the fluid, but no fluid cell may ever read one: the walls
+  // overwrite every population a fluid cell pulls from a solid cell (boundary/wall.hpp),
+  // and the coupling's stencils must weigh solid cells by exactly zero (lbm/grid.hpp). A
+  // stencil that read one (the plain cubic transfer did) spreads the NaN into the fluid
+  // within a coarse step. After 200 coarse steps every fluid cell of both levels is finite.
+  bodyflow::Setup s;
+  s.grid.rects = {LevelRect{16, 120, 448, 80}, LevelRect{0, 0, 240, 120}};
+  s.grid.edge_x = s.grid.edge_y = Edge::periodic;
+  s.grid.tau_finest = 0.7;
+  s.grid.collision = CollisionKind::rr;
+  s.far.edges = {boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none, boundary::FarEdge::none};
+  s.far.ux = 0.05;
+  geometry::Pose pose;
+  pose.pivot = {120.6, 120.2};
+  pose.pivot_xi = 0;
+  pose.chord = 40;
+  s.body.set_pose(pose);
+  bodyflow::BodyFlow<double> flow(s);
+  ASSERT_TRUE(flow.has_wall(0) && flow.has_wall(1));
+  auto for_cells = [&](auto&& fn) {
+    for (int l = 0; l < 2; ++l) {
+      Block<double>& b = flow.grid().block(l);
+      for (int y = 0; y < b.ny(); ++y)
+        for (int x = 0; x < b.nx(); ++x) fn(l, b, x, y, flow.wall(l).fluid(x, y));
+    }
+  };
+  int poisoned = 0;
+  for_cells([&](int, Block<double>& b, int x, int y, bool fluid) {
+    if (fluid) return;
+    double g[d2q9::Q];
+    for (double& v : g) v = NAN;
+    b.store(x, y, g);
+    ++poisoned;
+  });
+  ASSERT_GT(poisoned, 600);  // pi 20^2 fine + pi 10^2 coarse cells, each about half
+  for (int k = 0; k < 200; ++k) flow.advance();
+  int bad = 0;
+  for_cells([&](int, Block<double>& b, int x, int y, bool fluid) {
+    if (!fluid) return;
+    double g[d2q9::Q];
+    b.load(x, y, g);
+    for (double v : g) bad += std::isfinite(v) ? 0 : 1;
+  });
+  EXPECT_EQ(bad, 0);
+  EXPECT_TRUE(std::isfinite(flow.take_interval().load.fx));
 }
 
 namespace {
@@ -144,8 +262,8 @@ TEST(MovingBody, OscillatingCylinderForceStaysSmooth) {
   const double f = every / period;  // oscillation frequency, cycles per sample
   for (auto refill : {boundary::Refill::extrapolated, boundary::Refill::equilibrium, boundary::Refill::none})
     for (double spreading : {1.0, 1 / umax}) {
-      auto fx = cylinder_drag(nx, ny, d, start.pivot[0], 0, CollisionKind::rr, tau, refill, motion, steps, every,
-                              spreading);
+      auto fx = cylinder_drag({LevelRect{0, 0, nx, ny}}, d, start.pivot[0], start.pivot[1], 0, CollisionKind::rr, tau,
+                              refill, motion, steps, every, spreading);
       fx.erase(fx.begin(), fx.begin() + fx.size() / 2);  // the second period
       const double hf = high_frequency_fraction(fx, 60 * f);
       std::printf("refill %s, impulses spread over %g steps: content above 60 f %.4f (above 10 f %.4f)\n",
