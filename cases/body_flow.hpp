@@ -97,7 +97,7 @@ inline bool fits(const GridSpec& grid, const geometry::RigidBody& b, int margin)
 // and refills with the pose of its own half step. Lattice velocities are the same on every
 // level (acoustic scaling), so the wall velocity is too. Each level reports the momentum
 // exchange of the fluid cells it owns (not covered by a finer level; WallBoundary::
-// set_unowned), and one level-l step's momentum, h^2 times its lattice value in finest
+// set_ownership), and one level-l step's momentum, h^2 times its lattice value in finest
 // units (cells are h^2 finest cells), enters the sum of the output interval, whose mean is
 // per finest step; moments, taken about the pivot in level cells, get h^3. A level holds
 // the body when one of its poses (Setup::swept) reaches the level's own cells or the
@@ -115,6 +115,12 @@ class BodyFlow {
     if (setup_.motion) body_.set_pose(setup_.motion(0.5));
     swept_ = s.swept;
     swept_.push_back(body_.pose());
+    swept_box_ = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+    for (const geometry::Pose& p : swept_) {
+      const auto b = box_at(p);
+      swept_box_ = {std::min(swept_box_[0], b[0]), std::min(swept_box_[1], b[1]), std::max(swept_box_[2], b[2]),
+                    std::max(swept_box_[3], b[3])};
+    }
     const LevelRect& top = grid_.rect(grid_.levels() - 1);
     const double H = 1 << (grid_.levels() - 1), m = H * std::max(s.margin_cells, kDomainClearance);
     for (const geometry::Pose& p : swept_) {
@@ -130,9 +136,11 @@ class BodyFlow {
       const Block<T>& b = grid_.block(l);
       levels_[l] = std::make_unique<LevelWall>(b.nx(), b.ny(), s.refill, body_);
       LevelWall& lw = *levels_[l];
+      // Level l's first step spans finest time [0, h]: its walls are the body's at h/2.
+      if (setup_.motion) lw.body.set_pose(setup_.motion(0.5 * (1 << l)));
       lw.spreader.steps = spreading_steps_;
       lw.wall.set_ownership(ownership(l));
-      lw.wall.place(walls_of(body_, l));
+      lw.wall.place(walls_of(lw.body, l));
       grid_.set_body(l, lw.wall.solid_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
       links_ += lw.wall.links().size();
     }
@@ -473,7 +481,15 @@ class BodyFlow {
       } else {
         ex = &lw->wall.finish_step(grid_.block(l), nullptr);
       }
-      if (l == finest_wall()) body_.set_pose(lw->body.pose());
+      if (l == finest_wall()) {
+        body_.set_pose(lw->body.pose());
+        // The levels holding the body were chosen for the poses of Setup::swept.
+        const auto b = body_.bounds();
+        constexpr double kSlack = 1;  // finest cells
+        if (b[0] < swept_box_[0] - kSlack || b[1] < swept_box_[1] - kSlack || b[2] > swept_box_[2] + kSlack ||
+            b[3] > swept_box_[3] + kSlack)
+          throw std::logic_error("the body left the region its refinement levels were chosen for (Setup::swept)");
+      }
       const boundary::WallLoad moved = lw->spreader.push(ex->transfer[0]);
       const double fs = h * h, ms = h * h * h;  // level momentum and moment in finest units
       sum_.fx += fs * (ex->loads[0].fx + moved.fx);
@@ -490,6 +506,7 @@ class BodyFlow {
   std::vector<std::unique_ptr<LevelWall>> levels_;  // null where a level has no walls
   geometry::RigidBody body_;                        // shape, and the finest walls' pose
   std::vector<geometry::Pose> swept_;
+  std::array<double, 4> swept_box_{};  // the union of their boxes, finest cells
   double spreading_steps_ = 20;
   std::size_t links_ = 0;
   long fine_steps_ = 0;
@@ -653,11 +670,11 @@ bool report_divergence(io::H5File& file, const char* program, const BodyFlow<T>&
 template <typename T, typename Cli>
 std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const char* fit_flag,
                                        const char* resolution_flag, const char* layout_flag = nullptr) {
-  // The populations, the walls' per-cell arrays of the finest level (~60 bytes a cell) and
-  // a checkpoint's copy of both.
-  const LevelRect& fine = setup.grid.rects.front();
-  run::require_memory(cli, resolution_flag,
-                      2 * (population_bytes(setup.grid.rects, sizeof(T)) + 60.0 * fine.nx * double(fine.ny)));
+  // The populations, the walls' per-cell arrays (~60 bytes a cell, on every level the body
+  // may be on: counted on all of them) and a checkpoint's copy of both.
+  double wall_cells = 0;
+  for (const LevelRect& r : setup.grid.rects) wall_cells += double(r.nx) * r.ny;
+  run::require_memory(cli, resolution_flag, 2 * (population_bytes(setup.grid.rects, sizeof(T)) + 60.0 * wall_cells));
   try {
     return std::make_unique<BodyFlow<T>>(setup);
   } catch (const SetupError& e) {

@@ -356,6 +356,7 @@ int main(int argc, char** argv) {
       p.pivot_velocity = {-u, 0};
       return p;
     };
+    s.swept = {s.motion(0), s.motion(o.t_end * steps_per_t)};
     s.wall_fade = bodyflow::kMovingWallFade;
   } else if (o.motion == "oscillating") {
     const double A = o.amplitude * D, w = 2 * std::numbers::pi * o.frequency / steps_per_t;
@@ -371,6 +372,11 @@ int main(int argc, char** argv) {
       p.pivot_velocity = {-A * w * std::cos(w * t), 0};
       return p;
     };
+    for (double side : {-1.0, 1.0}) {
+      geometry::Pose p = pose;
+      p.pivot[0] += side * A;
+      s.swept.push_back(p);
+    }
     s.wall_fade = bodyflow::kMovingWallFade;
   }
   const double dp_front = cx - 0.5 * D, dp_back = cx + 0.5 * D;

@@ -59,8 +59,10 @@ std::vector<LevelRect> nested_rects(const NestedLayout& p) {
 // Bodies across an interface (notes in grid.hpp): the distance (cells) over which a
 // stencil cell's fluid weight rises from 0 at the wall to 1, and the floor that keeps
 // every fluid cell of a stencil in the fallback.
-inline constexpr double kWallRamp = 1.0;
-inline constexpr double kFallbackFloor = 1.0 / 16;
+inline constexpr double kWallRamp = 0.25;
+// (1/16 here, a box filter over the stencil as much as a bilinear, put the static
+// airfoil's drag 15% off; any floor > 0 keeps the weights continuous.)
+inline constexpr double kFallbackFloor = 1e-3;
 
 // Values per cell in the prolongation buffers: the nine populations padded to 16, so a
 // tap is whole vectors (a 9-wide loop vectorized into shuffles and ran slower in float).
@@ -87,7 +89,7 @@ struct Grid<T>::Interface {
   bool has_prev = false;
   // Bodies across the interface: the fluid weights of the gathered cells at t and t + 1,
   // and the ghosts whose stencil holds one below 1 (fluid-only transfer this coarse step).
-  std::vector<float> phi_now, phi_next;
+  std::vector<float> phi_prev, phi_now, phi_next;  // at t - 1 too: the half step reads prev
   std::vector<std::uint8_t> fallback;
 };
 
@@ -183,7 +185,7 @@ Grid<T>::Grid(const GridSpec& spec) {
         I.ghosts.push_back(g);
       }
     I.phi_now.assign(I.gathered.size(), 1.0f);
-    I.phi_next = I.phi_now;
+    I.phi_next = I.phi_prev = I.phi_now;
     levels_[l].fine = std::move(in);
   }
 }
@@ -343,13 +345,14 @@ void Grid<T>::weigh_taps(int l, std::vector<float>& phi) {
   // weights are known; none at all where every gathered cell has weight 1).
   I.fallback.clear();
   bool any = false;
-  for (std::size_t c = 0; c < phi.size() && !any; ++c) any = phi[c] < 1 || I.phi_now[c] < 1;
+  auto below = [&](std::size_t c) { return phi[c] < 1 || I.phi_now[c] < 1 || I.phi_prev[c] < 1; };
+  for (std::size_t c = 0; c < phi.size() && !any; ++c) any = below(c);
   if (!any) return;
   I.fallback.assign(I.ghosts.size(), 0);
   for (std::size_t k = 0; k < I.ghosts.size(); ++k)
     for (int t = 0; t < 16; ++t) {
       const std::size_t c = static_cast<std::size_t>(I.ghosts[k].offset[t] / kCellStride);
-      if (phi[c] < 1 || I.phi_now[c] < 1) I.fallback[k] = 1;
+      if (below(c)) I.fallback[k] = 1;
     }
 }
 
@@ -382,7 +385,8 @@ void Grid<T>::prolong_to_fine(int l, bool half_step) {
     double a[16], asum = 0, beta = 1;
     for (int t = 0; t < 16; ++t) {
       const std::size_t c = static_cast<std::size_t>(gh.offset[t] / kCellStride);
-      const double phi = std::min(I.phi_now[c], I.phi_next[c]);
+      // A cell solid at t - 1 holds solid dynamics in `prev`, which the half step reads.
+      const double phi = std::min({I.phi_now[c], I.phi_next[c], wp != T(0) ? I.phi_prev[c] : 1.0f});
       beta = std::min(beta, phi);
       const double hat = std::max(0.0, 1 - std::abs(double(gh.px) - t % 4)) * std::max(0.0, 1 - std::abs(double(gh.py) - t / 4));
       a[t] = (hat + kFallbackFloor) * phi;
@@ -444,6 +448,7 @@ void Grid<T>::advance(int l) {
   prolong_to_fine(l, true);
   std::swap(I.prev, I.now);
   std::swap(I.now, I.next);
+  std::swap(I.phi_prev, I.phi_now);
   std::swap(I.phi_now, I.phi_next);
   I.has_prev = true;
 }
@@ -500,6 +505,7 @@ void Grid<T>::save_state(io::StateWriter& out) const {
       out.put(lev.fine->prev);
       out.put(lev.fine->now);
       out.put(std::uint8_t(lev.fine->has_prev));
+      out.put(lev.fine->phi_prev);
       out.put(lev.fine->phi_now);
     }
   }
@@ -521,6 +527,7 @@ void Grid<T>::load_state(io::StateReader& in) {
       in.get_exact(lev.fine->prev, lev.fine->prev.size(), "a coupling buffer");
       in.get_exact(lev.fine->now, lev.fine->now.size(), "a coupling buffer");
       lev.fine->has_prev = in.get<std::uint8_t>() != 0;
+      in.get_exact(lev.fine->phi_prev, lev.fine->phi_prev.size(), "the coupling's fluid weights");
       in.get_exact(lev.fine->phi_now, lev.fine->phi_now.size(), "the coupling's fluid weights");
     }
   }

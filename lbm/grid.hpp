@@ -27,10 +27,10 @@
 // fluid weight phi_s: 0 in a solid, smoothstep(d / kWallRamp) at a distance d from the wall
 // (1 from kWallRamp on). A transfer (a fine ghost from 4x4 coarse cells, a restricted coarse
 // cell from 4x4 fine cells) with beta = min_s phi_s is
-//   beta * (the cubic value) + (1 - beta) * sum_s a_s f_s / sum_s a_s,  a_s = (hat_s + 1/16) phi_s,
+//   beta * (the cubic value) + (1 - beta) * sum_s a_s f_s / sum_s a_s,  a_s = (hat_s + eps) phi_s,
 // hat_s the bilinear weight of s (the fallback: first order next to the wall, zeroth where
-// one fluid cell is left; the 1/16 keeps every fluid cell of the stencil in, so the sum
-// does not vanish while any is fluid). With no fluid cell in the stencil a ghost lies
+// one fluid cell is left; a small floor (grid.cpp) keeps every fluid cell of the
+// stencil in, so the sum does not vanish while any is fluid). With no fluid cell in the stencil a ghost lies
 // inside the body and keeps the cubic value (the fine walls' links overwrite what it
 // streams into the fluid), and a restricted cell keeps its own state.
 // Why this scheme: it needs no overlap beyond a few coarse rings, every level keeps the

@@ -51,9 +51,9 @@ BASES = {
     ],
     "static_airfoil": [["--cells-per-chord", "16", "--levels", "1", "--domain", "3", "--sponge", "0",
                         "--t-end", "0.01", "--sample-every", "0.01", "--quiet"]],
-    "case_a": [["--cells-per-chord", "16", "--levels", "1", "--domain", "4", "--t-settle", "0",
+    "case_a": [["--cells-per-chord", "16", "--levels", "1", "--nose-levels", "0", "--domain", "4", "--t-settle", "0",
                 "--t-end", "0.02", "--t-warm", "0", "--sample-every", "0.01", "--re", "1000", "--quiet"]],
-    "case_b": [["--cells-per-chord", "16", "--levels", "1", "--domain", "4", "--t-settle", "0",
+    "case_b": [["--cells-per-chord", "16", "--levels", "1", "--nose-levels", "0", "--domain", "4", "--t-settle", "0",
                 "--t-end", "0.02", "--t-warm", "0", "--sample-every", "0.01", "--re", "1000", "--quiet"]],
 }
 

@@ -332,6 +332,7 @@ TEST(MovingBody, FadingMakesTheSurfacePressureContinuousAsCellsChange) {
       p.pivot_velocity = {-u * std::tanh(t / ramp), 0};
       return p;
     };
+    s.swept = {s.motion(0), s.motion(double(steps))};
     bodyflow::BodyFlow<double> flow(s);
     std::vector<double> front, drag;
     for (long k = 1; k <= steps; ++k) {
