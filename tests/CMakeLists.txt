@@ -74,6 +74,8 @@ lbstall_test(test_surface unit test_surface.cpp)
 target_link_libraries(test_surface PRIVATE lbstall_boundary)
 add_test(NAME cylinder_re40_surface COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cylinder_re40.sh $<TARGET_FILE:cylinder>)
 set_tests_properties(cylinder_re40_surface PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME static_airfoil_nose_patch COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_nose_patch.sh $<TARGET_FILE:static_airfoil>)
+set_tests_properties(static_airfoil_nose_patch PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME static_airfoil_surface COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_airfoil_surface.sh $<TARGET_FILE:static_airfoil>)
 set_tests_properties(static_airfoil_surface PROPERTIES LABELS physics ENVIRONMENT OMP_NUM_THREADS=1)
 lbstall_test(test_control unit test_control.cpp)
@@ -89,7 +91,8 @@ add_test(NAME case_a_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inp
          "--sigma-ctrl 0.1 --> --sigma-ctrl" "--naca 2412 --> --naca" "--re 0 --> --re" "--ma 0.4 --> --ma"
          "--cells-per-chord 8 --> --cells-per-chord" "--levels 12 --> --levels" "--collision x --> --collision"
          "--sensor-filter -1 --> --sensor-filter" "--t-settle -2 --> --t-settle" "--real half --> --real"
-         "--threads -1 --> --threads" "--domain 2 --> --domain"
+         "--threads -1 --> --threads" "--domain 2 --> --domain" "--nose-xi 0.03 --> --nose-xi"
+         "--nose-levels 6 --> --nose-levels" "--nose-pad -1 --> --nose-pad" "--wake 9 --> --wake"
          "--sample-every 1e300 --> --sample-every" "--snapshot-every 1e300 --> --snapshot-every")
 set_tests_properties(case_a_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 # Long runs survive (issue 7): restart bitwise, SIGKILL/SIGTERM, damaged checkpoints, divergence.
