@@ -38,7 +38,7 @@ struct Options : run::RunFlags {
   std::string real = LBSTALL_DEFAULT_REAL;
   double t_end = 20, sample_every = 0.02, snapshot_every = 0;
   bodyflow::SensorOptions sensors;
-  bodyflow::NoseOptions nose{0};
+  bodyflow::NoseOptions nose{0, 0.1, 0.01, 0.0};  // no nose levels, no wake pad: the validation layout
 };
 
 template <typename T>

@@ -110,3 +110,10 @@ if(LBSTALL_PYTHON3)
            $<TARGET_FILE:case_a> $<TARGET_FILE:case_b>)
   set_tests_properties(fuzz_flags PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 endif()
+# The longest tests first (a clean clone has no CTest cost data to order them by): with
+# -j2 the suite then ends with the short ones instead of waiting on a long one alone.
+set_tests_properties(static_airfoil_re1000 static_airfoil_surface PROPERTIES COST 200)
+set_tests_properties(restart_and_crash_safety PROPERTIES COST 150)
+if(LBSTALL_PYTHON3)
+  set_tests_properties(fuzz_flags PROPERTIES COST 150)
+endif()

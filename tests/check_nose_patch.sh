@@ -17,7 +17,7 @@ set -eu
 bin=$1
 py=/usr/bin/python3; [ -x "$py" ] || py=python3
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-common="--alpha 5 --re 1000 --t-end 1 --sample-every 0.05 --quiet"
+common="--alpha 5 --re 1000 --t-end 1 --sample-every 0.05 --wake 0.25 --quiet"
 for n in 1 2 3; do "$bin" $common --cells-per-chord 64 --nose-levels $n --out "$dir/n$n.h5"; done
 "$bin" $common --cells-per-chord 256 --nose-levels 0 --out "$dir/u256.h5"
 "$py" - "$dir" <<'PY'

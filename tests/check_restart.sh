@@ -61,7 +61,7 @@ SA="--cells-per-chord 32 --levels 2 --domain 6 --sponge 1 --alpha 8 --t-end 1 --
 CY2="--cells-per-diameter 10 --t-end 3 --sample-every 1 --quiet --threads 1"
 "$cy" $CY2 --out cy2_full.h5 && "$cy" $CY2 --out cy2.h5 --stop-at 1.3 2>stop2.txt && [ -f cy2.checkpoint.h5 ] \
   && "$cy" $CY2 --out cy2.h5 --restart cy2.checkpoint.h5 && same cy2_full.h5 cy2.h5 || fail "cylinder stop between samples"
-CA2="--preset quick --t-settle 2 --t-end 0.3 --t-warm 0.1 --threads 1 --quiet"
+CA2="--preset quick --nose-levels 0 --t-settle 2 --t-end 0.3 --t-warm 0.1 --threads 1 --quiet"
 "$ca" $CA2 --out st_full.h5 || fail "case_a settle run"
 "$ca" $CA2 --out st.h5 2>st.txt & pid=$!
 sleep 1.5; kill -TERM $pid; wait $pid; rc=$?
