@@ -348,7 +348,7 @@ int main(int argc, char** argv) {
           p.pivot[0] -= u * o.t_end * steps_per_t;
           b.set_pose(p);
           return b;
-        }(), std::max(s.margin_cells, bodyflow::body_clearance(o.levels))))
+        }(), bodyflow::body_clearance(o.levels)))
       cli.fail("--t-end", "the translating cylinder leaves the finest level before it");
     s.motion = [pose, u](double t) {
       geometry::Pose p = pose;
@@ -363,7 +363,7 @@ int main(int argc, char** argv) {
     for (double side : {-1.0, 1.0}) {
       geometry::Pose p = pose;
       p.pivot[0] += side * A;
-      if (!bodyflow::fits(s.grid, geometry::RigidBody(geometry::Circle{0.5}, p), std::max(s.margin_cells, bodyflow::body_clearance(o.levels))))
+      if (!bodyflow::fits(s.grid, geometry::RigidBody(geometry::Circle{0.5}, p), bodyflow::body_clearance(o.levels)))
         cli.fail("--amplitude", "the oscillation takes the cylinder out of the finest level");
     }
     s.motion = [pose, A, w](double t) {
