@@ -96,8 +96,8 @@ inline bool fits(const GridSpec& grid, const geometry::RigidBody& b, int margin)
 // and its walls are the body's at (n + 1/2) h, so each level bounces back, fades, retires
 // and refills with the pose of its own half step. Lattice velocities are the same on every
 // level (acoustic scaling), so the wall velocity is too. Each level reports the momentum
-// exchange of the fluid cells it owns (not covered by a finer level; WallBoundary::
-// set_ownership), and one level-l step's momentum, h^2 times its lattice value in finest
+// exchange of the part of the wall it owns (ownership(): the levels' parts tile the wall;
+// WallBoundary::set_ownership), and one level-l step's momentum, h^2 times its lattice value in finest
 // units (cells are h^2 finest cells), enters the sum of the output interval, whose mean is
 // per finest step; moments, taken about the pivot in level cells, get h^3. A level holds
 // the body when one of its poses (Setup::swept) reaches the level's own cells or the
@@ -110,7 +110,6 @@ template <typename T>
 class BodyFlow {
  public:
   explicit BodyFlow(const Setup& s) : setup_(s), grid_(s.grid), body_(s.body) {
-    spreading_steps_ = s.impulse_spreading_steps;
     initialise_uniform();
     if (setup_.motion) body_.set_pose(setup_.motion(0.5));
     swept_ = s.swept;
@@ -138,7 +137,7 @@ class BodyFlow {
       LevelWall& lw = *levels_[l];
       // Level l's first step spans finest time [0, h]: its walls are the body's at h/2.
       if (setup_.motion) lw.body.set_pose(setup_.motion(0.5 * (1 << l)));
-      lw.spreader.steps = spreading_steps_;
+      lw.spreader.steps = s.impulse_spreading_steps;
       lw.wall.set_ownership(ownership(l));
       lw.wall.place(walls_of(lw.body, l));
       grid_.set_body(l, lw.wall.solid_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
@@ -507,7 +506,6 @@ class BodyFlow {
   geometry::RigidBody body_;                        // shape, and the finest walls' pose
   std::vector<geometry::Pose> swept_;
   std::array<double, 4> swept_box_{};  // the union of their boxes, finest cells
-  double spreading_steps_ = 20;
   std::size_t links_ = 0;
   long fine_steps_ = 0;
   long steps_in_sum_ = 0;

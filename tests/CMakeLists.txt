@@ -93,6 +93,7 @@ add_test(NAME case_a_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inp
          "--sensor-filter -1 --> --sensor-filter" "--t-settle -2 --> --t-settle" "--real half --> --real"
          "--threads -1 --> --threads" "--domain 2 --> --domain" "--nose-xi 0.03 --> --nose-xi"
          "--nose-levels 6 --> --nose-levels" "--nose-pad -1 --> --nose-pad" "--wake 9 --> --wake"
+         "--nose-levels 3 --levels 1 --cells-per-chord 16 --domain 4 --> --nose-xi"
          "--sample-every 1e300 --> --sample-every" "--snapshot-every 1e300 --> --snapshot-every")
 set_tests_properties(case_a_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 # Long runs survive (issue 7): restart bitwise, SIGKILL/SIGTERM, damaged checkpoints, divergence.
