@@ -64,6 +64,23 @@ inline constexpr double kWallRamp = 0.25;
 // airfoil's drag 15% off; any floor > 0 keeps the weights continuous.)
 inline constexpr double kFallbackFloor = 1e-3;
 
+// The weights of a transfer next to a body (notes in grid.hpp) from its 4x4 stencil's fluid
+// weights phi, its cubic weights and its centre (px, py) in stencil units (tap t at
+// (t % 4, t / 4)): beta * cubic + (1 - beta) * the fluid-weighted hats, beta = min phi. A
+// solid tap (phi = 0) gets exactly 0. False when no tap is fluid.
+static bool fluid_only_weights(const double (&phi)[16], const double (&cubic)[16], double px, double py, double (&w)[16]) {
+  double beta = 1, a[16], asum = 0;
+  for (int t = 0; t < 16; ++t) {
+    beta = std::min(beta, phi[t]);
+    const double hat = std::max(0.0, 1 - std::abs(px - t % 4)) * std::max(0.0, 1 - std::abs(py - t / 4));
+    a[t] = (hat + kFallbackFloor) * phi[t];
+    asum += a[t];
+  }
+  if (!(asum > 0)) return false;
+  for (int t = 0; t < 16; ++t) w[t] = beta * cubic[t] + (1 - beta) * a[t] / asum;
+  return true;
+}
+
 // Values per cell in the prolongation buffers: the nine populations padded to 16, so a
 // tap is whole vectors (a 9-wide loop vectorized into shuffles and ran slower in float).
 inline constexpr int kCellStride = 16;
@@ -233,30 +250,23 @@ void Grid<T>::restrict_to_coarse(int l) {
   const bool bodies = levels_[l - 1].solid != nullptr;
   auto fluid_only = [&](int cx, int cy, T (&sum)[d2q9::Q]) {
     const int fx0 = 2 * (cx - I.a) - 1, fy0 = 2 * (cy - I.b) - 1;  // first of the 4x4 fine cells
-    double phi[16], beta = 1;
+    double phi[16], cubic[16], weight[16];
+    bool all_fluid = true;
     for (int t = 0; t < 16; ++t) {
       phi[t] = fluid_weight(l - 1, fx0 + t % 4, fy0 + t / 4);
-      beta = std::min(beta, phi[t]);
+      cubic[t] = double(w[t % 4]) * double(w[t / 4]);
+      all_fluid = all_fluid && phi[t] == 1;
     }
-    if (beta == 1) return true;
-    // The coarse centre sits at (1.5, 1.5) in stencil units: hats 1/4 on the inner 2x2.
-    double a[16], asum = 0;
+    if (all_fluid) return true;  // the separable cubic value stands
+    // The coarse centre sits at (1.5, 1.5) in stencil units.
+    if (!fluid_only_weights(phi, cubic, 1.5, 1.5, weight)) return false;
+    for (int i = 0; i < d2q9::Q; ++i) sum[i] = 0;  // it may hold a solid cell's value
     for (int t = 0; t < 16; ++t) {
-      const double hat = std::max(0.0, 1 - std::abs(1.5 - t % 4)) * std::max(0.0, 1 - std::abs(1.5 - t / 4));
-      a[t] = (hat + kFallbackFloor) * phi[t];
-      asum += a[t];
-    }
-    if (!(asum > 0)) return false;
-    T fb[d2q9::Q] = {};
-    for (int t = 0; t < 16; ++t) {
-      if (a[t] == 0) continue;
+      if (weight[t] == 0) continue;
       T g[d2q9::Q];
       fine.load(fx0 + t % 4, fy0 + t / 4, g);
-      for (int i = 0; i < d2q9::Q; ++i) fb[i] += static_cast<T>(a[t] / asum) * g[i];
+      for (int i = 0; i < d2q9::Q; ++i) sum[i] += static_cast<T>(weight[t]) * g[i];
     }
-    // beta = 0: a stencil cell is solid, and the cubic value holds what it stored.
-    for (int i = 0; i < d2q9::Q; ++i)
-      sum[i] = beta > 0 ? static_cast<T>(beta) * sum[i] + static_cast<T>(1 - beta) * fb[i] : fb[i];
     return true;
   };
   // One edge: coarse cells c0..c1 along it, at coarse position `across`; `horizontal` edges
@@ -382,19 +392,16 @@ void Grid<T>::prolong_to_fine(int l, bool half_step) {
   // A ghost next to a body (notes in grid.hpp): the cubic weighted by beta, the rest by
   // the fluid-weighted hats; inside the body (no fluid tap) the cubic alone.
   auto fluid_only_prolongation = [&](const typename Interface::Ghost& gh, T (&acc)[kCellStride]) {
-    double a[16], asum = 0, beta = 1;
+    double phi[16], cubic[16], weight[16];
     for (int t = 0; t < 16; ++t) {
       const std::size_t c = static_cast<std::size_t>(gh.offset[t] / kCellStride);
       // A cell solid at t - 1 holds solid dynamics in `prev`, which the half step reads.
-      const double phi = std::min({I.phi_now[c], I.phi_next[c], wp != T(0) ? I.phi_prev[c] : 1.0f});
-      beta = std::min(beta, phi);
-      const double hat = std::max(0.0, 1 - std::abs(double(gh.px) - t % 4)) * std::max(0.0, 1 - std::abs(double(gh.py) - t / 4));
-      a[t] = (hat + kFallbackFloor) * phi;
-      asum += a[t];
+      phi[t] = std::min({I.phi_now[c], I.phi_next[c], wp != T(0) ? I.phi_prev[c] : 1.0f});
+      cubic[t] = double(gh.weight[t]);
     }
-    if (!(asum > 0)) beta = 1;
+    if (!fluid_only_weights(phi, cubic, gh.px, gh.py, weight)) std::copy(cubic, cubic + 16, weight);
     for (int t = 0; t < 16; ++t) {
-      const T wt = static_cast<T>(beta * gh.weight[t] + (asum > 0 ? (1 - beta) * a[t] / asum : 0.0));
+      const T wt = static_cast<T>(weight[t]);
       if (wt == T(0)) continue;
       const T* cell = blend + gh.offset[t];
       for (int i = 0; i < kCellStride; ++i) acc[i] += wt * cell[i];
