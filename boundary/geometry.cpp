@@ -22,10 +22,6 @@ Vec2 Pose::to_body(const Vec2& p) const {
   return {pivot_xi + (ca * dx - sa * dy) / chord, (sa * dx + ca * dy) / chord};
 }
 
-Vec2 Pose::velocity(const Vec2& p) const {
-  const double omega = -alpha_dot;
-  return {pivot_velocity[0] - omega * (p[1] - pivot[1]), pivot_velocity[1] + omega * (p[0] - pivot[0])};
-}
 
 Naca4::Naca4(const char* digits) {
   if (!digits || std::strlen(digits) != 4) throw std::invalid_argument("naca: expected four digits");
@@ -39,25 +35,8 @@ Naca4::Naca4(const char* digits) {
   if (m_ > 0 && p_ <= 0) throw std::invalid_argument(std::string("naca: '") + digits + "' has camber but no position");
 }
 
-double Naca4::half_thickness(double xi) const {
-  const double x = std::clamp(xi, 0.0, 1.0);
-  return 5 * t_ * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
-}
 
-double Naca4::camber(double xi) const {
-  if (m_ == 0) return 0;
-  const double x = std::clamp(xi, 0.0, 1.0);
-  return x < p_ ? m_ / (p_ * p_) * (2 * p_ * x - x * x) : m_ / ((1 - p_) * (1 - p_)) * (1 - 2 * p_ + 2 * p_ * x - x * x);
-}
 
-double Naca4::level(const Vec2& b) const {
-  // Within the chord: distance from the camber line minus the half thickness (a vertical
-  // measure; exact for the symmetric sections up to the slope). Beyond the ends: distance
-  // to the nose or tail point. Continuous because y_t(0) = y_t(1) = 0 (closed TE).
-  if (b[0] < 0) return std::hypot(b[0], b[1] - camber(0));
-  if (b[0] > 1) return std::hypot(b[0] - 1, b[1] - camber(1));
-  return std::abs(b[1] - camber(b[0])) - half_thickness(b[0]);
-}
 
 Vec2 Naca4::surface(double s) const {
   const double x = s * s;
@@ -101,7 +80,5 @@ double Naca4::closest(const Vec2& b, double& signed_distance) const {
   signed_distance = std::sqrt(d2(s)) * (level(b) < 0 ? -1 : 1);
   return s;
 }
-
-double Circle::level(const Vec2& p) const { return std::hypot(p[0], p[1]) - radius; }
 
 }  // namespace lbstall::geometry

@@ -8,7 +8,9 @@
 // body's angular velocity is Omega_z = -alpha_dot (DESIGN.md §2).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace lbstall::geometry {
 
@@ -66,5 +68,42 @@ struct Circle {
   double radius = 0.5;
   double level(const Vec2& p) const;
 };
+
+// Inline: the level set and the rigid-body velocity are evaluated at every link cut and
+// band cell of every step (boundary/body.hpp), where a call per point would dominate.
+inline Vec2 Pose::velocity(const Vec2& p) const {
+  const double omega = -alpha_dot;
+  return {pivot_velocity[0] - omega * (p[1] - pivot[1]), pivot_velocity[1] + omega * (p[0] - pivot[0])};
+}
+
+inline double Naca4::half_thickness(double xi) const {
+  const double x = std::clamp(xi, 0.0, 1.0);
+  return 5 * t_ * (0.2969 * std::sqrt(x) - 0.1260 * x - 0.3516 * x * x + 0.2843 * x * x * x - 0.1036 * x * x * x * x);
+}
+
+inline double Naca4::camber(double xi) const {
+  if (m_ == 0) return 0;
+  const double x = std::clamp(xi, 0.0, 1.0);
+  return x < p_ ? m_ / (p_ * p_) * (2 * p_ * x - x * x) : m_ / ((1 - p_) * (1 - p_)) * (1 - 2 * p_ + 2 * p_ * x - x * x);
+}
+
+inline double Naca4::level(const Vec2& b) const {
+  // Within the chord: distance from the camber line minus the half thickness (a vertical
+  // measure; exact for the symmetric sections up to the slope). Beyond the ends: distance
+  // to the nose or tail point. Continuous because y_t(0) = y_t(1) = 0 (closed TE). (A plain
+  // square root, not std::hypot: no overflow is possible at these magnitudes, and hypot's
+  // extra care costs 5x.)
+  if (b[0] < 0) {
+    const double dy = b[1] - camber(0);
+    return std::sqrt(b[0] * b[0] + dy * dy);
+  }
+  if (b[0] > 1) {
+    const double dx = b[0] - 1, dy = b[1] - camber(1);
+    return std::sqrt(dx * dx + dy * dy);
+  }
+  return std::abs(b[1] - camber(b[0])) - half_thickness(b[0]);
+}
+
+inline double Circle::level(const Vec2& p) const { return std::sqrt(p[0] * p[0] + p[1] * p[1]) - radius; }
 
 }  // namespace lbstall::geometry

@@ -1,8 +1,12 @@
 #include "boundary/wall.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "lbm/collision.hpp"
 
@@ -31,7 +35,7 @@ std::string_view name(Refill r) {
 template <typename T>
 WallBoundary<T>::WallBoundary(int nx, int ny, Refill refill)
     : nx_(nx), ny_(ny), refill_(refill), tags_(static_cast<std::size_t>(nx) * ny, CellTag::fluid),
-      is_fresh_(tags_.size(), 0), phi_(tags_.size(), 0.0), phi_stamp_(tags_.size(), 0u), band_stamp_(tags_.size(), 0u),
+      is_fresh_(tags_.size(), 0), phi_(tags_.size(), 0.0), phi_stamp_(tags_.size(), 0u), in_band_(tags_.size(), 0),
       last_q_(tags_.size() * 8, -1.0f) {
   if (nx < 3 || ny < 3) throw std::invalid_argument("WallBoundary: block too small");
 }
@@ -87,7 +91,7 @@ Bounce bounce(const Block<T>& b, const Walls& walls, int x, int y, int i, double
   double rho = 1;
   for (int j = 0; j < Q; ++j) rho += double(b.post_collision(x, y, j));
   Bounce r;
-  r.uw = walls.velocity(x + q * cx[i], y + q * cy[i]);
+  r.uw = walls.velocity_at(x + q * cx[i], y + q * cy[i]);
   const double moving = 2 * w[i] * rho * (cx[i] * r.uw[0] + cy[i] * r.uw[1]) / cs2;
   r.out = double(b.post_collision(x, y, i));
   if (q < 0.5)
@@ -98,9 +102,37 @@ Bounce bounce(const Block<T>& b, const Walls& walls, int x, int y, int i, double
   return r;
 }
 
+// Runs item(k, out) for k in [0, n), split into contiguous chunks over the OpenMP threads,
+// each appending to its own list, and joins the lists in chunk order: the result is the
+// serial one, element for element, at any thread count (restarts stay bitwise).
+template <typename Item, typename Fn>
+void collect_in_order(std::ptrdiff_t n, std::vector<Item>& out, Fn&& item) {
+  out.clear();
+  int threads = 1;
+#ifdef _OPENMP
+  constexpr std::ptrdiff_t kSerialBelow = 64;  // cells: fewer are not worth a thread team
+  if (n >= kSerialBelow && !omp_in_parallel()) threads = omp_get_max_threads();
+#endif
+  if (threads == 1) {
+    for (std::ptrdiff_t k = 0; k < n; ++k) item(k, out);
+    return;
+  }
+  std::vector<std::vector<Item>> parts(threads);
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+    const int t = 0, team = 1;
+#endif
+    for (std::ptrdiff_t k = n * t / team; k < n * (t + 1) / team; ++k) item(k, parts[t]);
+  }
+  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+}
+
 // The gradient of the walls' level function at a node (central differences over one cell).
 geometry::Vec2 level_gradient(const Walls& walls, int x, int y) {
-  return {walls.level(x + 0.5, y) - walls.level(x - 0.5, y), walls.level(x, y + 0.5) - walls.level(x, y - 0.5)};
+  return {walls.level_at(x + 0.5, y) - walls.level_at(x - 0.5, y), walls.level_at(x, y + 0.5) - walls.level_at(x, y - 0.5)};
 }
 
 }  // namespace
@@ -112,7 +144,10 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
   const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(fade_links_.size());
   returning_.resize(links_.size());
   fade_returning_.resize(fade_links_.size());
-  std::vector<double> fx(links_.size() + fade_links_.size()), fy(fx.size());
+  exchange_fx_.resize(links_.size() + fade_links_.size());
+  exchange_fy_.resize(exchange_fx_.size());
+  double* fx = exchange_fx_.data();
+  double* fy = exchange_fy_.data();
   // All returning populations are computed before any is written: reads and writes of
   // different links may touch the same slots (see block.hpp on what lies where).
 #pragma omp parallel
@@ -169,16 +204,23 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
   if (!(walls.fade > 0)) return;
   // Only a cell with links can be closer than half a cell to the wall (its axis neighbour
   // nearest the wall's normal is then across it), hence fade <= 1/2 (classify checks).
-  // Links of one cell are consecutive.
-  for (std::size_t k = 0; k < links_.size();) {
-    const int x = links_[k].x, y = links_[k].y;
+  // Links of one cell are consecutive: one item per link cell (link_cells_), in parallel.
+  struct Fading {
+    links::Link link;
+    double weight;
+    int part;
+  };
+  std::vector<Fading> found;
+  collect_in_order(static_cast<std::ptrdiff_t>(link_cells_.size()), found, [&](std::ptrdiff_t c, std::vector<Fading>& out) {
+    const std::size_t first = link_cells_[c], last = c + 1 < static_cast<std::ptrdiff_t>(link_cells_.size()) ? link_cells_[c + 1] : links_.size();
+    const int x = links_[first].x, y = links_[first].y;
     double own_q[d2q9::Q] = {};
-    for (; k < links_.size() && links_[k].x == x && links_[k].y == y; ++k) own_q[links_[k].i] = links_[k].q;
+    for (std::size_t k = first; k < last; ++k) own_q[links_[k].i] = links_[k].q;
     const geometry::Vec2 g = level_gradient(walls, x, y);
     const double gn = std::hypot(g[0], g[1]);
-    if (!(gn > 0)) continue;
+    if (!(gn > 0)) return;
     const double d = phi_[static_cast<std::size_t>(y) * nx_ + x] / gn;  // distance to the wall (cells)
-    if (!(d < walls.fade)) continue;
+    if (!(d < walls.fade)) return;
     const double s = 1 - d / walls.fade, weight = s * s * (3 - 2 * s);
     for (int i = 1; i < d2q9::Q; ++i) {
       const int fx = x - d2q9::cx[i], fy = y - d2q9::cy[i];
@@ -188,7 +230,7 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
       // wall of the fading cell's side.
       bool across = false;
       for (const double t : {0.25, 0.5, 0.75})
-        across = across || !(walls.level(fx + t * d2q9::cx[i], fy + t * d2q9::cy[i]) > 0);
+        across = across || !(walls.level_at(fx + t * d2q9::cx[i], fy + t * d2q9::cy[i]) > 0);
       if (across) continue;
       // Beyond the fading cell the ray meets the wall at its own cut; else (a ray at a
       // grazing angle, or along the wall) where it meets the wall's tangent line, taken
@@ -198,10 +240,13 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
       const double approach = -(d2q9::cx[i] * g[0] + d2q9::cy[i] * g[1]) / gn;
       const double beyond = own_q[i] > 0 ? own_q[i] : std::min(1.0, d / std::max(approach, 0.5 * walls.fade));
       const double q = 1 + beyond;
-      fade_links_.push_back({fx, fy, static_cast<std::uint8_t>(i), q});
-      fade_weight_.push_back(weight);
-      fade_part_.push_back(part_of(walls, fx + q * d2q9::cx[i], fy + q * d2q9::cy[i]));
+      out.push_back({{fx, fy, static_cast<std::uint8_t>(i), q}, weight, part_of(walls, fx + q * d2q9::cx[i], fy + q * d2q9::cy[i])});
     }
+  });
+  for (const Fading& f : found) {
+    fade_links_.push_back(f.link);
+    fade_weight_.push_back(f.weight);
+    fade_part_.push_back(f.part);
   }
 }
 
@@ -224,20 +269,16 @@ void WallBoundary<T>::sample(const Walls& walls, const std::vector<std::int32_t>
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::int32_t c = cells[k];
-    phi_[c] = walls.level(double(c % nx_), double(c / nx_));
+    phi_[c] = walls.level_at(double(c % nx_), double(c / nx_));
     phi_stamp_[c] = stamp_;
   }
 }
 
 template <typename T>
-double WallBoundary<T>::phi(const Walls& walls, int x, int y) {
-  if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return walls.level(x, y);
+double WallBoundary<T>::sampled_phi(const Walls& walls, int x, int y) const {
+  if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return walls.level_at(x, y);
   const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
-  if (phi_stamp_[c] != stamp_) {
-    phi_[c] = walls.level(x, y);
-    phi_stamp_[c] = stamp_;
-  }
-  return phi_[c];
+  return phi_stamp_[c] == stamp_ ? phi_[c] : walls.level_at(x, y);
 }
 
 template <typename T>
@@ -307,10 +348,11 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
     }
     was = now;
   }
-  // Links of the fluid cells among them (no other cell can have one).
-  links_.clear();
-  for (const std::int32_t c : cells) {
-    if (tags_[c] != CellTag::fluid) continue;
+  // Links of the fluid cells among them (no other cell can have one), cut in parallel
+  // (each cell's cuts depend on that cell alone; collect_in_order keeps the serial order).
+  collect_in_order(static_cast<std::ptrdiff_t>(cells.size()), links_, [&](std::ptrdiff_t k, std::vector<links::Link>& out) {
+    const std::int32_t c = cells[k];
+    if (tags_[c] != CellTag::fluid) return;
     const int x = c % nx_, y = c / nx_;
     const double f0 = phi_[c];
     for (int i = 1; i < d2q9::Q; ++i) {
@@ -318,9 +360,9 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       const int sx = x + cx, sy = y + cy;
       const bool inside = sx >= 0 && sx < nx_ && sy >= 0 && sy < ny_;
       if (inside && tags_[sy * nx_ + sx] == CellTag::fluid) continue;
-      const double f1 = phi(walls, sx, sy);
+      const double f1 = sampled_phi(walls, sx, sy);
       if (f1 > 0) continue;
-      auto along = [&](double t) { return walls.level(x + t * cx, y + t * cy); };
+      auto along = [&](double t) { return walls.level_at(x + t * cx, y + t * cy); };
       // Warm start: within a step the cut moves by at most the wall's displacement along
       // the link, so bracket the root around last step's q when that bracket holds (two
       // evaluations, then a few iterations on a nearly linear function instead of ~10).
@@ -335,17 +377,26 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       if (q < 0) q = links::root_on_link(along, f0, f1, kLinkTolerance);
       q = q > 0 ? q : 1e-12;
       last = static_cast<float>(q);
-      links_.push_back({x, y, static_cast<std::uint8_t>(i), q});
+      out.push_back({x, y, static_cast<std::uint8_t>(i), q});
     }
-  }
+  });
+  link_cells_.clear();
+  for (std::size_t k = 0; k < links_.size(); ++k)
+    if (k == 0 || links_[k].x != links_[k - 1].x || links_[k].y != links_[k - 1].y)
+      link_cells_.push_back(static_cast<std::uint32_t>(k));
   link_part_.resize(links_.size());
-  for (std::size_t k = 0; k < links_.size(); ++k) {
+  const std::ptrdiff_t nl = static_cast<std::ptrdiff_t>(links_.size());
+#pragma omp parallel for schedule(static) if (nl > 1024)
+  for (std::ptrdiff_t k = 0; k < nl; ++k) {
     const links::Link& L = links_[k];
     link_part_[k] = part_of(walls, L.x + L.q * d2q9::cx[L.i], L.y + L.q * d2q9::cy[L.i]);
   }
   build_fade_links(walls);
   rebuild_band();
   box_ = box;
+  // Solid cells lie inside the walls' box: a cell the body left was next to its links, so
+  // re-tagged fluid above (or the whole box and the previous one were scanned).
+  solid_box_ = {box.x0, box.y0, box.x1, box.y1};
   walls_ = walls;
   if (fresh.empty()) return;
   // Fresh cells are refilled from fluid neighbours that are not fresh themselves.
@@ -361,29 +412,34 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
 template <typename T>
 void WallBoundary<T>::rebuild_band() {
   // Every cell within two cells (Chebyshev) of a link's fluid cell: where the surface may
-  // be after a step of less than half a cell, with the neighbours its links need.
+  // be after a step of less than half a cell, with the neighbours its links need. Marked
+  // in parallel, then gathered row by row over the link cells' box: the band comes out in
+  // row-major order whatever the thread count.
   constexpr int kReach = 2;
-  ++band_mark_;
-  if (band_mark_ == 0) {
-    std::fill(band_stamp_.begin(), band_stamp_.end(), 0u);
-    band_mark_ = 1;
-  }
   band_.clear();
-  int last = -1;
-  for (const links::Link& L : links_) {
-    const int c = L.y * nx_ + L.x;
-    if (c == last) continue;  // links of one cell are consecutive
-    last = c;
-    for (int dy = -kReach; dy <= kReach; ++dy)
-      for (int dx = -kReach; dx <= kReach; ++dx) {
-        const int x = L.x + dx, y = L.y + dy;
-        if (x < 0 || x >= nx_ || y < 0 || y >= ny_) continue;
-        const int k = y * nx_ + x;
-        if (band_stamp_[k] == band_mark_) continue;
-        band_stamp_[k] = band_mark_;
-        band_.push_back(k);
-      }
+  if (link_cells_.empty()) return;
+  int x0 = nx_, y0 = ny_, x1 = -1, y1 = -1;
+  for (const std::uint32_t k : link_cells_) {
+    x0 = std::min(x0, links_[k].x), x1 = std::max(x1, links_[k].x);
+    y0 = std::min(y0, links_[k].y), y1 = std::max(y1, links_[k].y);
   }
+  x0 = std::max(x0 - kReach, 0), y0 = std::max(y0 - kReach, 0);
+  x1 = std::min(x1 + kReach, nx_ - 1), y1 = std::min(y1 + kReach, ny_ - 1);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(link_cells_.size());
+#pragma omp parallel for schedule(static) if (n > 256)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const links::Link& L = links_[link_cells_[k]];
+    for (int y = std::max(L.y - kReach, 0); y <= std::min(L.y + kReach, ny_ - 1); ++y)
+      for (int x = std::max(L.x - kReach, 0); x <= std::min(L.x + kReach, nx_ - 1); ++x)
+        std::atomic_ref<std::uint8_t>(in_band_[static_cast<std::size_t>(y) * nx_ + x]).store(1, std::memory_order_relaxed);
+  }
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const std::int32_t c = y * nx_ + x;
+      if (!in_band_[c]) continue;
+      in_band_[c] = 0;
+      band_.push_back(c);
+    }
 }
 
 template <typename T>
@@ -411,10 +467,10 @@ void WallBoundary<T>::refill_cell(Block<T>& b, int x, int y, const Walls& walls,
       if (c > best_cos) best_cos = c, best = k;
     }
     if (best < 0) {
-      const geometry::Vec2 u = walls.velocity(x, y);
+      const geometry::Vec2 u = walls.velocity_at(x, y);
       equilibrium(T(0), T(u[0]), T(u[1]), g);
     } else if (refill_ == Refill::equilibrium) {
-      const geometry::Vec2 u = walls.velocity(x, y);
+      const geometry::Vec2 u = walls.velocity_at(x, y);
       equilibrium(T(rho_sum / sources - 1), T(u[0]), T(u[1]), g);
     } else {
       const int x1 = x + cx[best], y1 = y + cy[best], x2 = x1 + cx[best], y2 = y1 + cy[best];
@@ -459,9 +515,7 @@ void WallBoundary<T>::save_state(io::StateWriter& out) const {
   out.put(is_fresh_);
   out.put(phi_);
   out.put(phi_stamp_);
-  out.put(band_stamp_);
   out.put(stamp_);
-  out.put(band_mark_);
   out.put(band_);
   out.put(last_q_);
   out.put(box_);
@@ -482,12 +536,11 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   in.get_exact(is_fresh_, cells, "the fresh-cell marks");
   in.get_exact(phi_, cells, "the level values");
   in.get_exact(phi_stamp_, cells, "the level stamps");
-  in.get_exact(band_stamp_, cells, "the band stamps");
   in.get(stamp_);
-  in.get(band_mark_);
   in.get(band_);
   in.get_exact(last_q_, 8 * cells, "the last cuts");
   in.get(box_);
+  solid_box_ = {box_.x0, box_.y0, box_.x1, box_.y1};
   if (link_part_.size() != links_.size() || fade_weight_.size() != fade_links_.size() ||
       fade_part_.size() != fade_links_.size())
     throw io::StateError("state image: inconsistent wall data");

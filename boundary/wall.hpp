@@ -57,6 +57,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -64,6 +65,7 @@
 #include <string_view>
 #include <vector>
 
+#include "boundary/body.hpp"
 #include "boundary/geometry.hpp"
 #include "boundary/links.hpp"
 #include "lbm/block.hpp"
@@ -79,8 +81,15 @@ std::string_view name(Refill r);
 
 // The walls at one instant, in the block's cell coordinates (cell (x, y) at (x, y)).
 struct Walls {
+  // A rigid body (shape and pose in the block's cells): when set, the level set and the
+  // wall velocity are its own, evaluated inline (static dispatch on the shape, no indirect
+  // call per point: link cuts evaluate them ~10^5 times per step), and `level`, `velocity`
+  // are not used. Otherwise the two functions describe the walls (tests, shapes of any kind).
+  std::optional<geometry::RigidBody> body;
   std::function<double(double, double)> level;             // < 0 inside a solid
   std::function<geometry::Vec2(double, double)> velocity;  // wall velocity (lattice units)
+  double level_at(double x, double y) const { return body ? body->level(x, y) : level(x, y); }
+  geometry::Vec2 velocity_at(double x, double y) const { return body ? body->velocity(x, y) : velocity(x, y); }
   // Optional: which of `parts` bodies a wall point belongs to (0 if unset), and the point
   // each part's moment is taken about.
   std::function<int(double, double)> part;
@@ -152,6 +161,9 @@ class WallBoundary {
   CellTag tag(int x, int y) const { return tags_[static_cast<std::size_t>(y) * nx_ + x]; }
   // The tags as bytes (0 fluid, 1 solid), row-major: what lbm's Grid::set_solid_cells reads.
   const std::uint8_t* solid_cells() const { return reinterpret_cast<const std::uint8_t*>(tags_.data()); }
+  // A box {x0, y0, x1, y1} of cells that holds every solid cell (half-open), current after
+  // each move: what lbm's Grid::set_body reads with solid_cells().
+  const std::array<int, 4>* solid_box() const { return &solid_box_; }
   // The part of the wall whose momentum this block reports (a body on several refinement
   // levels, each counting its own part so that the levels' sum counts every piece of wall
   // once): links whose wall point x_f + q c_i, and retired or refilled cells whose centre,
@@ -186,7 +198,9 @@ class WallBoundary {
   // refills the cells whose tag changed.
   void classify(const Walls& walls, Block<T>* b);
   void sample(const Walls& walls, const std::vector<std::int32_t>& cells);  // phi_ at cells
-  double phi(const Walls& walls, int x, int y);  // cached level value (any cell, ghosts too)
+  // The level value of this step at any cell (ghosts too): sampled, or evaluated (not
+  // cached, so that parallel link cuts only read shared state).
+  double sampled_phi(const Walls& walls, int x, int y) const;
   void rebuild_band();
   void build_fade_links(const Walls& walls);
   void bounce_back(Block<T>& b);
@@ -197,6 +211,7 @@ class WallBoundary {
   std::vector<CellTag> tags_;
   std::vector<links::Link> links_;
   std::vector<int> link_part_;
+  std::vector<std::uint32_t> link_cells_;  // index of each link cell's first link (consecutive)
   // Fading links (see "Fading" at the top): fluid node, direction into the fading cell,
   // q_v in (1, 2], blend weight, part.
   std::vector<links::Link> fade_links_;
@@ -204,15 +219,18 @@ class WallBoundary {
   std::vector<int> fade_part_;
   std::vector<T> fade_returning_;
   std::vector<T> returning_;  // bounce-back results, written after all are computed
+  std::vector<double> exchange_fx_, exchange_fy_;  // each link's momentum exchange, summed after
   std::vector<std::uint8_t> is_fresh_;
   // Level values cached per step (valid where phi_stamp_ == stamp_), and the band of cells
-  // re-classified each step (band_stamp_ marks membership while it is built).
+  // re-classified each step (in_band_ marks membership while it is built, else all 0).
   std::vector<double> phi_;
-  std::vector<std::uint32_t> phi_stamp_, band_stamp_;
-  std::uint32_t stamp_ = 0, band_mark_ = 0;
+  std::vector<std::uint32_t> phi_stamp_;
+  std::vector<std::uint8_t> in_band_;
+  std::uint32_t stamp_ = 0;
   std::vector<std::int32_t> band_;
   std::vector<float> last_q_;  // q of each (cell, direction - 1) when last cut, or -1
   links::Box box_{0, 0, 0, 0};
+  std::array<int, 4> solid_box_{0, 0, 0, 0};
   Ownership own_;
   Walls walls_;  // as placed
   StepExchange exchange_;

@@ -140,7 +140,7 @@ class BodyFlow {
       lw.spreader.steps = s.impulse_spreading_steps;
       lw.wall.set_ownership(ownership(l));
       lw.wall.place(walls_of(lw.body, l));
-      grid_.set_body(l, lw.wall.solid_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
+      grid_.set_body(l, lw.wall.solid_cells(), lw.wall.solid_box(), [this, l](double x, double y) { return wall_distance(l, x, y); });
       links_ += lw.wall.links().size();
     }
     if (links_ == 0) throw SetupError(SetupError::Kind::no_links, "too coarse: the body cuts no lattice link");
@@ -409,9 +409,9 @@ class BodyFlow {
   // has now, for the coupling's fluid weights: the level function over its gradient.
   double wall_distance(int l, double x, double y) const {
     const boundary::Walls& w = levels_[l]->wall.walls();
-    const double gx = w.level(x + 0.5, y) - w.level(x - 0.5, y), gy = w.level(x, y + 0.5) - w.level(x, y - 0.5);
+    const double gx = w.level_at(x + 0.5, y) - w.level_at(x - 0.5, y), gy = w.level_at(x, y + 0.5) - w.level_at(x, y - 0.5);
     const double g = std::hypot(gx, gy);
-    return g > 0 ? w.level(x, y) / g : w.level(x, y);
+    return g > 0 ? w.level_at(x, y) / g : w.level_at(x, y);
   }
 
   // Whether level l must hold the body (class notes).
@@ -437,8 +437,7 @@ class BodyFlow {
     geometry::RigidBody b = lab;
     b.set_pose(to_level(lab.pose(), l));
     boundary::Walls w;
-    w.level = [b](double x, double y) { return b.level(x, y); };
-    w.velocity = [b](double x, double y) { return b.velocity(x, y); };
+    w.body = b;
     const geometry::Vec2 p = b.pose().pivot;
     w.moment_centers = {{p[0], p[1]}};
     const auto box = b.bounds();

@@ -328,8 +328,10 @@ template <typename T>
 float Grid<T>::fluid_weight(int l, int x, int y) const {
   const Level& lev = levels_[l];
   if (!lev.solid) return 1;
-  if (solid(l, x, y)) return 0;
   // No solid cell within two cells: the wall is more than kWallRamp away.
+  const std::array<int, 4>& box = *lev.solid_box;
+  if (x < box[0] - 2 || x >= box[2] + 2 || y < box[1] - 2 || y >= box[3] + 2) return 1;
+  if (solid(l, x, y)) return 0;
   bool near = false;
   for (int dy = -2; dy <= 2 && !near; ++dy)
     for (int dx = -2; dx <= 2 && !near; ++dx) {
