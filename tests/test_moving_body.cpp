@@ -6,10 +6,15 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
 #include "cases/body_flow.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace lbstall;
 
@@ -362,4 +367,68 @@ TEST(MovingBody, FadingMakesTheSurfacePressureContinuousAsCellsChange) {
   for (int k = 0; k < 2; ++k) EXPECT_LT(kinks[1][k], 0.25 * kinks[0][k]) << (k ? "pressure cd" : "front cp");
   EXPECT_LT(std::abs(surface_cd[1] / exchange_cd[1] - 1), 0.1);
   EXPECT_LT(std::abs(surface_cd[0] / exchange_cd[0] - 1), 0.02);
+}
+
+TEST(MovingBody, PitchingAirfoilIsBitwiseTheSameAtAnyThreadCount) {
+  // A NACA 0012 pitching fast enough to change cells' tags every few steps (its trailing
+  // edge moves ~0.05 cells per finest step), with fading, on the two levels that hold it
+  // (a nose level, crossed by the body, over the body level): every
+  // population of every level and every load after 16 coarse steps must be the same bits at
+  // 1 and 2 OpenMP threads. Link cuts, fading links and the band are built in parallel but
+  // joined in the serial order (boundary/wall.cpp, collect_in_order), and the loads are
+  // summed in link order, so there is no thread-dependent rounding anywhere; restarts can
+  // then continue bitwise at another thread count.
+#ifndef _OPENMP
+  GTEST_SKIP() << "a build without OpenMP has one thread only";
+#else
+  constexpr double deg = std::numbers::pi / 180;
+  bodyflow::AirfoilSpec a;
+  a.alpha_min = 8 * deg;
+  a.alpha_max = 14 * deg;
+  a.re = 2000;
+  a.cells_per_chord = 48;
+  a.levels = 3;
+  a.nose_levels = 1;
+  a.domain = 12;
+  bodyflow::Setup s = bodyflow::airfoil_setup(a);
+  s.wall_fade = bodyflow::kMovingWallFade;
+  const geometry::Pose start = s.body.pose();
+  const double te_arm = 0.75 * start.chord;  // pivot at the quarter chord
+  const double rate = 0.05 / te_arm;         // rad per finest step
+  s.motion = [start, rate](double steps) {
+    geometry::Pose p = start;
+    p.alpha = start.alpha + rate * steps;
+    p.alpha_dot = rate;
+    return p;
+  };
+  auto run = [&](int threads, std::vector<double>& state, std::vector<double>& loads) {
+    omp_set_num_threads(threads);
+    bodyflow::BodyFlow<double> flow(s);
+    for (int k = 0; k < 16; ++k) {
+      flow.advance();
+      const auto in = flow.take_interval();
+      loads.insert(loads.end(), {in.load.fx, in.load.fy, in.load.mz});
+    }
+    for (int l = 0; l < flow.grid().levels(); ++l) {
+      const Block<double>& b = flow.grid().block(l);
+      for (int y = 0; y < b.ny(); ++y)
+        for (int x = 0; x < b.nx(); ++x) {
+          double g[d2q9::Q];
+          b.load(x, y, g);
+          state.insert(state.end(), g, g + d2q9::Q);
+        }
+    }
+    return flow.has_wall(0) && flow.has_wall(1);
+  };
+  std::vector<double> state1, loads1, state2, loads2;
+  const int saved = omp_get_max_threads();
+  ASSERT_TRUE(run(1, state1, loads1)) << "the body should be on the nose level and the body level";
+  ASSERT_TRUE(run(2, state2, loads2));
+  omp_set_num_threads(saved);
+  ASSERT_EQ(state1.size(), state2.size());
+  EXPECT_EQ(std::memcmp(state1.data(), state2.data(), state1.size() * sizeof(double)), 0);
+  ASSERT_EQ(loads1.size(), loads2.size());
+  EXPECT_EQ(std::memcmp(loads1.data(), loads2.data(), loads1.size() * sizeof(double)), 0);
+  EXPECT_TRUE(std::isfinite(loads1.back()));
+#endif
 }
