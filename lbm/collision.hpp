@@ -198,6 +198,12 @@ struct RecursiveRegularized {
 template <typename T>
 struct Kbc {
   T omega;
+  // Per-sweep constants, formed once here: GCC does not hoist a division out of the masked
+  // branch the vectorized gamma is computed in, and a third division per cell on the
+  // critical path cost KBC a third of its rate (perf annotate of the sweep).
+  T beta = T(0.5) * omega;
+  T inv_beta = T(1) / beta;
+  T two_minus_inv_beta = T(2) - inv_beta;
   LBSTALL_INLINE void operator()(T (&g)[d2q9::Q]) const {
     using namespace d2q9;
     const auto m = cell_moments(g);
@@ -213,41 +219,39 @@ struct Kbc {
     const T dh[Q] = {d[0],      d[1] - dn, d[2] + dn, d[3] - dn, d[4] + dn,
                      d[5] - dp, d[6] + dp, d[7] - dp, d[8] + dp};
     // gamma needs only ratios of the scalar products, so each 1/f_i^eq may be replaced by
-    // the cofactor P/f_i^eq = prod_{j != i} f_j^eq (prefix times suffix products), which
-    // scales all three products by the same P > 0: no division at all where nine would
-    // dominate the operator's cost. Products of nine O(0.03-0.5) numbers stay far from
-    // under- or overflow in float and double.
-    T feq[Q], prefix[Q], suffix[Q], cof[Q];
+    // the cofactor P/f_i^eq = prod_{j != i} f_j^eq, which scales all three products by the
+    // same P > 0: no division at all where nine would dominate the operator's cost. Products
+    // of nine O(0.03-0.5) numbers stay far from under- or overflow in float and double.
+    // The cofactors come from a tree of partial products (pairs, quads, a quad with f_8),
+    // and every sum below is a balanced tree: the operator's cost is its dependency chain
+    // (the vectorized loop body is too long for the core to overlap two iterations), and a
+    // running product or sum over nine terms is eight multiply or add latencies deep.
+    T feq[Q];
     LBSTALL_UNROLL
     for (int i = 0; i < Q; ++i) feq[i] = T(w[i]) + geq[i];
-    prefix[0] = feq[0];
-    suffix[Q - 1] = feq[Q - 1];
-    LBSTALL_UNROLL
-    for (int i = 1; i < Q; ++i) {
-      prefix[i] = prefix[i - 1] * feq[i];
-      suffix[Q - 1 - i] = suffix[Q - i] * feq[Q - 1 - i];
-    }
-    cof[0] = suffix[1];
-    cof[Q - 1] = prefix[Q - 2];
-    LBSTALL_UNROLL
-    for (int i = 1; i < Q - 1; ++i) cof[i] = prefix[i - 1] * suffix[i + 1];
+    const T a01 = feq[0] * feq[1], a23 = feq[2] * feq[3], a45 = feq[4] * feq[5], a67 = feq[6] * feq[7];
+    const T b0123 = a01 * a23, b4567 = a45 * a67;
+    const T rest_hi = b4567 * feq[8], rest_lo = b0123 * feq[8];
+    const T c01 = a23 * rest_hi, c23 = a01 * rest_hi, c45 = a67 * rest_lo, c67 = a45 * rest_lo;
+    const T cof[Q] = {feq[1] * c01, feq[0] * c01, feq[3] * c23, feq[2] * c23, feq[5] * c45,
+                      feq[4] * c45, feq[7] * c67, feq[6] * c67, b0123 * b4567};
     // The shear part takes two values (+-dn on the axes, +-dp on the diagonals), so its
     // products group: <ds|ds> and <ds|dh> cost a few operations each.
     const T ss = dn * dn * ((cof[1] + cof[2]) + (cof[3] + cof[4])) +
                  dp * dp * ((cof[5] + cof[6]) + (cof[7] + cof[8]));
     const T sh = dn * ((cof[1] * dh[1] - cof[2] * dh[2]) + (cof[3] * dh[3] - cof[4] * dh[4])) +
                  dp * ((cof[5] * dh[5] - cof[6] * dh[6]) + (cof[7] * dh[7] - cof[8] * dh[8]));
-    T hh = 0;
+    T hterm[Q];
     LBSTALL_UNROLL
-    for (int i = 0; i < Q; ++i) hh += cof[i] * dh[i] * dh[i];
-    const T beta = T(0.5) * omega;
-    const T inv_beta = T(1) / beta;
+    for (int i = 0; i < Q; ++i) hterm[i] = cof[i] * dh[i] * dh[i];
+    const T hh = (((hterm[1] + hterm[2]) + (hterm[3] + hterm[4])) + ((hterm[5] + hterm[6]) + (hterm[7] + hterm[8]))) +
+                 hterm[0];
     // Where dh is round-off against ds (a pure shear state), <ds|dh>/<dh|dh> is noise of
     // the size of ds; there BGK (gamma = 2) is the exact limit. The bound sits well above
     // the squared round-off of dh relative to ds (<dh|dh>/<ds|ds> ~ 1e-7 in float for
     // ds ~ 1e-6, far less in double).
     constexpr T rel = sizeof(T) == 4 ? T(1e-5) : T(1e-12);
-    const T gamma = hh > rel * ss ? inv_beta - (T(2) - inv_beta) * sh / hh : T(2);
+    const T gamma = hh > rel * ss ? inv_beta - two_minus_inv_beta * sh / hh : T(2);
     // g - beta (2 ds + gamma dh) = g^eq + (1 - omega) d + beta (2 - gamma) dh.
     const T keep = T(1) - omega, extra = beta * (T(2) - gamma);
     LBSTALL_UNROLL
