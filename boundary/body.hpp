@@ -23,6 +23,7 @@ class RigidBody {
     pose_ = p;
     ca_ = std::cos(p.alpha);
     sa_ = std::sin(p.alpha);
+    inv_chord_ = 1 / p.chord;
   }
   const Pose& pose() const { return pose_; }
   const Shape& shape() const { return shape_; }
@@ -30,7 +31,8 @@ class RigidBody {
   // Level set at a lab point, in lab length units: negative inside, zero on the surface.
   double level(double x, double y) const {
     const double dx = x - pose_.pivot[0], dy = y - pose_.pivot[1];
-    const Vec2 b{pose_.pivot_xi + (ca_ * dx - sa_ * dy) / pose_.chord, (sa_ * dx + ca_ * dy) / pose_.chord};
+    // Times 1/chord, not over it: two divisions were a third of an evaluation's latency.
+    const Vec2 b{pose_.pivot_xi + (ca_ * dx - sa_ * dy) * inv_chord_, (sa_ * dx + ca_ * dy) * inv_chord_};
     if (const auto* n = std::get_if<Naca4>(&shape_)) return n->level(b) * pose_.chord;
     return std::get<Circle>(shape_).level(b) * pose_.chord;
   }
@@ -62,7 +64,7 @@ class RigidBody {
  private:
   Shape shape_;
   Pose pose_;
-  double ca_ = 1, sa_ = 0;
+  double ca_ = 1, sa_ = 0, inv_chord_ = 1;
 };
 
 }  // namespace lbstall::geometry

@@ -103,6 +103,7 @@ struct Grid<T>::Interface {
   std::vector<Ghost> ghosts;
   std::vector<T> prev, now, next;  // coarse pre-collision states at t - 1, t, t + 1
   std::vector<T> blend;            // their mix at the time a prolongation needs
+  std::vector<T> staged;           // the ghosts' states between the prolongation's passes
   bool has_prev = false;
   // Bodies across the interface: the fluid weights of the gathered cells at t and t + 1,
   // and the ghosts whose stencil holds one below 1 (fluid-only transfer this coarse step).
@@ -222,7 +223,7 @@ namespace {
 // unchanged. All of it is rescaled, higher-order (ghost) parts included: keeping only the
 // stress projection (regularized transfer) measured first-order interface errors here.
 template <typename T>
-void rescale_non_equilibrium(T (&g)[d2q9::Q], T k) {
+LBSTALL_INLINE void rescale_non_equilibrium(T (&g)[d2q9::Q], T k) {
   const auto m = cell_moments(g);
   const T inv_rho = T(1) / (T(1) + m.drho);
   T geq[d2q9::Q];
@@ -409,28 +410,55 @@ void Grid<T>::prolong_to_fine(int l, bool half_step) {
       for (int i = 0; i < kCellStride; ++i) acc[i] += wt * cell[i];
     }
   };
+  // Three passes: interpolate each ghost (16 taps of whole padded cells: one or two
+  // full-width vector FMAs per tap) into a staging array, one row per population; rescale
+  // and collide all ghosts in one vectorized loop across ghosts, as the sweep does across
+  // cells (one ghost at a time ran the operator scalar: KBC's long dependency chain made
+  // that a third of a coarse step); then hand each ghost to the fine block.
+  I.staged.resize(static_cast<std::size_t>(n) * d2q9::Q);
+  T* __restrict staged = I.staged.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < n; ++c) {
+    const auto& gh = I.ghosts[c];
+    T acc[kCellStride] = {};
+    if (!I.fallback.empty() && I.fallback[c]) {
+      fluid_only_prolongation(gh, acc);
+    } else {
+      for (int t = 0; t < 16; ++t) {
+        const T* cell = blend + gh.offset[t];
+#pragma omp simd
+        for (int i = 0; i < kCellStride; ++i) acc[i] += gh.weight[t] * cell[i];
+      }
+    }
+    for (int i = 0; i < d2q9::Q; ++i) staged[i * n + c] = acc[i];
+  }
+  // Fixed batches of ghosts, vectorized within each: which ghosts share a vector (and
+  // which fall in a loop's remainder, where FMA contraction may round differently) must
+  // not depend on the thread count, or restarts would not be bitwise across thread counts.
+  constexpr std::ptrdiff_t kBatch = 64;
+  const std::ptrdiff_t batches = (n + kBatch - 1) / kBatch;
   with_collision<T>(levels_[l - 1].relax, [&](const auto& collide) {
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t c = 0; c < n; ++c) {
-      const auto& gh = I.ghosts[c];
-      // Whole padded cells: one or two full-width vector FMAs per tap.
-      T acc[kCellStride] = {};
-      if (!I.fallback.empty() && I.fallback[c]) {
-        fluid_only_prolongation(gh, acc);
-      } else {
-        for (int t = 0; t < 16; ++t) {
-          const T* cell = blend + gh.offset[t];
+    for (std::ptrdiff_t batch = 0; batch < batches; ++batch) {
+      const std::ptrdiff_t end = std::min(n, (batch + 1) * kBatch);
 #pragma omp simd
-          for (int i = 0; i < kCellStride; ++i) acc[i] += gh.weight[t] * cell[i];
-        }
+      for (std::ptrdiff_t c = batch * kBatch; c < end; ++c) {
+        T g[d2q9::Q];
+        LBSTALL_UNROLL
+        for (int i = 0; i < d2q9::Q; ++i) g[i] = staged[i * n + c];
+        rescale_non_equilibrium(g, to_fine);
+        collide(g);
+        LBSTALL_UNROLL
+        for (int i = 0; i < d2q9::Q; ++i) staged[i * n + c] = g[i];
       }
-      T g[d2q9::Q];
-      for (int i = 0; i < d2q9::Q; ++i) g[i] = acc[i];
-      rescale_non_equilibrium(g, to_fine);
-      collide(g);
-      fine.set_post_collision(gh.i, gh.j, g);
     }
   });
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < n; ++c) {
+    T g[d2q9::Q];
+    for (int i = 0; i < d2q9::Q; ++i) g[i] = staged[i * n + c];
+    fine.set_post_collision(I.ghosts[c].i, I.ghosts[c].j, g);
+  }
 }
 
 template <typename T>
