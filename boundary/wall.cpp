@@ -36,7 +36,7 @@ template <typename T>
 WallBoundary<T>::WallBoundary(int nx, int ny, Refill refill)
     : nx_(nx), ny_(ny), refill_(refill), tags_(static_cast<std::size_t>(nx) * ny, CellTag::fluid),
       is_fresh_(tags_.size(), 0), phi_(tags_.size(), 0.0), phi_stamp_(tags_.size(), 0u), in_band_(tags_.size(), 0),
-      last_q_(tags_.size() * 8, -1.0f) {
+      cut_history_(tags_.size() * 8) {
   if (nx < 3 || ny < 3) throw std::invalid_argument("WallBoundary: block too small");
 }
 
@@ -291,9 +291,10 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
   links::Box box{std::max(walls.box.x0 - 2, 0), std::max(walls.box.y0 - 2, 0), std::min(walls.box.x1 + 2, nx_),
                  std::min(walls.box.y1 + 2, ny_)};
   if (box.x1 <= box.x0 || box.y1 <= box.y0) box = links::Box{0, 0, 0, 0};
-  if (++stamp_ == 0) {  // the stamp wrapped: forget every cached value
+  if (++stamp_ == 0) {  // the stamp wrapped: forget every cached value and cut history
     std::fill(phi_stamp_.begin(), phi_stamp_.end(), 0u);
-    stamp_ = 1;
+    std::fill(cut_history_.begin(), cut_history_.end(), CutHistory{});
+    stamp_ = 2;  // so that no history stamp (0) reads as the previous step's
   }
   const bool banded = !first && !band_.empty() && walls.max_step_displacement < 0.5;
   std::vector<std::int32_t> cells;
@@ -363,20 +364,44 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       const double f1 = sampled_phi(walls, sx, sy);
       if (f1 > 0) continue;
       auto along = [&](double t) { return walls.level_at(x + t * cx, y + t * cy); };
-      // Warm start: within a step the cut moves by at most the wall's displacement along
-      // the link, so bracket the root around last step's q when that bracket holds (two
-      // evaluations, then a few iterations on a nearly linear function instead of ~10).
-      float& last = last_q_[static_cast<std::size_t>(c) * 8 + (i - 1)];
+      // Warm starts. A wall moving smoothly moves each cut smoothly: the cut extrapolated
+      // from the last two steps is within ~|q''| ~ 1e-6 of the root, and a secant through it
+      // and a point 1e-6 beyond lands within ~1e-12; one more evaluation confirms it (to
+      // first order, a quarter of the tolerance: the secant's slope is exact to ~1e-6).
+      // Three evaluations per cut where the bracketed search below takes five or six (a
+      // pitching airfoil: ~5e4 cuts per coarse step). Else, within a step the cut moves by
+      // at most the wall's displacement along the link, so bracket the root around last
+      // step's q when that bracket holds (two evaluations, then a few iterations on a nearly
+      // linear function instead of ~10); else the whole link.
+      CutHistory& h = cut_history_[static_cast<std::size_t>(c) * 8 + (i - 1)];
+      const bool recent = h.stamp + 1 == stamp_;  // cut in the previous step
+      const double reach = 1.5 * walls.max_step_displacement / std::hypot(double(cx), double(cy)) + 1e-9;
       double q = -1;
-      if (last > 0 && std::isfinite(walls.max_step_displacement)) {
-        const double reach = 1.5 * walls.max_step_displacement / std::hypot(double(cx), double(cy)) + 1e-9;
-        const double a = std::max(0.0, last - reach), bq = std::min(1.0, last + reach);
+      if (recent && h.before > 0 && std::isfinite(walls.max_step_displacement)) {
+        const double x0 = 2 * h.last - h.before;
+        if (x0 > 0 && x0 < 1) {
+          constexpr double kSecantStep = 1e-6;
+          const double f_0 = along(x0);
+          const double x1 = f_0 > 0 ? std::min(1.0, x0 + kSecantStep) : std::max(0.0, x0 - kSecantStep);
+          const double f_1 = along(x1);
+          if (f_1 != f_0) {
+            const double s = x1 - f_1 * (x1 - x0) / (f_1 - f_0);
+            if (s > 0 && s <= 1 && std::abs(s - h.last) <= reach &&
+                4 * std::abs(along(s)) * std::abs(x1 - x0) <= kLinkTolerance * std::abs(f_1 - f_0))
+              q = s;
+          }
+        }
+      }
+      if (q < 0 && h.last > 0 && std::isfinite(walls.max_step_displacement)) {
+        const double a = std::max(0.0, h.last - reach), bq = std::min(1.0, h.last + reach);
         const double fa = a == 0 ? f0 : along(a), fb = bq == 1 ? f1 : along(bq);
         if (fa > 0 && fb <= 0) q = links::root_in(along, a, bq, fa, fb, kLinkTolerance);
       }
       if (q < 0) q = links::root_on_link(along, f0, f1, kLinkTolerance);
       q = q > 0 ? q : 1e-12;
-      last = static_cast<float>(q);
+      h.before = recent ? h.last : -1;
+      h.last = q;
+      h.stamp = stamp_;
       out.push_back({x, y, static_cast<std::uint8_t>(i), q});
     }
   });
@@ -517,7 +542,7 @@ void WallBoundary<T>::save_state(io::StateWriter& out) const {
   out.put(phi_stamp_);
   out.put(stamp_);
   out.put(band_);
-  out.put(last_q_);
+  out.put(cut_history_);
   out.put(box_);
 }
 
@@ -538,7 +563,7 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   in.get_exact(phi_stamp_, cells, "the level stamps");
   in.get(stamp_);
   in.get(band_);
-  in.get_exact(last_q_, 8 * cells, "the last cuts");
+  in.get_exact(cut_history_, 8 * cells, "the last cuts");
   in.get(box_);
   solid_box_ = {box_.x0, box_.y0, box_.x1, box_.y1};
   if (link_part_.size() != links_.size() || fade_weight_.size() != fade_links_.size() ||

@@ -228,7 +228,13 @@ class WallBoundary {
   std::vector<std::uint8_t> in_band_;
   std::uint32_t stamp_ = 0;
   std::vector<std::int32_t> band_;
-  std::vector<float> last_q_;  // q of each (cell, direction - 1) when last cut, or -1
+  // The cuts of each (cell, direction - 1) in the last two steps it was cut (-1: none),
+  // and the stamp_ of the last: the warm starts of the next cut (classify).
+  struct CutHistory {
+    double last = -1, before = -1;
+    std::uint32_t stamp = 0, unused = 0;  // no padding: the state image holds every byte
+  };
+  std::vector<CutHistory> cut_history_;
   links::Box box_{0, 0, 0, 0};
   std::array<int, 4> solid_box_{0, 0, 0, 0};
   Ownership own_;
