@@ -251,7 +251,12 @@ struct Kbc {
     // the squared round-off of dh relative to ds (<dh|dh>/<ds|ds> ~ 1e-7 in float for
     // ds ~ 1e-6, far less in double).
     constexpr T rel = sizeof(T) == 4 ? T(1e-5) : T(1e-12);
-    const T gamma = hh > rel * ss ? inv_beta - two_minus_inv_beta * sh / hh : T(2);
+    // Branch-free (selects only, the division unconditional on a safe denominator), so that
+    // every ISA vectorizes it: as a conditional division the x86-64-v3 build left the whole
+    // operator scalar ("control flow in loop").
+    const bool entropic = hh > rel * ss;
+    const T correction = two_minus_inv_beta * sh / (entropic ? hh : T(1));
+    const T gamma = entropic ? inv_beta - correction : T(2);
     // g - beta (2 ds + gamma dh) = g^eq + (1 - omega) d + beta (2 - gamma) dh.
     const T keep = T(1) - omega, extra = beta * (T(2) - gamma);
     LBSTALL_UNROLL
