@@ -1,4 +1,5 @@
-// Helpers shared by the benchmark binaries: medians and the Google Benchmark main.
+// Helpers shared by the benchmark binaries: per-iteration timings (their total for the
+// wall-time rate, their median) and the Google Benchmark main.
 #pragma once
 
 #include <benchmark/benchmark.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <vector>
 
 namespace lbstall::bench {
@@ -30,6 +32,18 @@ inline double median(std::vector<double> v) {
   const std::size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
+
+// Seconds of each timed iteration. A rate over total() (all the work of all iterations over
+// all their time) is what a run of that many iterations gets: the benchmarks report it as
+// MLUPS. A rate over median() ignores the slow iterations (a page fault, a preempted
+// thread): MLUPS_median.
+struct Timings {
+  std::vector<double> seconds;
+  void add(double s) { seconds.push_back(s); }
+  std::size_t size() const { return seconds.size(); }
+  double total() const { return std::accumulate(seconds.begin(), seconds.end(), 0.0); }
+  double median() const { return bench::median(seconds); }
+};
 
 // Registers the benchmarks for double, then float, and runs them with the usual flags.
 template <typename Register>
