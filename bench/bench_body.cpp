@@ -1,20 +1,30 @@
 // Cost of a body on the finest level: the study's grid (NACA 0012, 256 cells per chord,
 // six levels, KBC, Re = 2e5) stepped bare, with the airfoil at rest, and pitching at the
-// Case A rate (links re-cut, cells re-tagged and refilled every finest step). Counters:
-// MLUPS (cell updates of all levels per second) and body_fraction, the share of the
-// run time that the body adds to the bare grid (from the median times of the same run).
+// Case A rate (links re-cut, cells re-tagged and refilled every finest step), on two
+// layouts:
+//   airfoil256/...      pitching_study_spec(): a 16-chord domain, the finest level over 4 to
+//                       28 deg, no nose levels, no wall fading (the stability test's grid);
+//   airfoil256nose2/... Case A's default layout (bench/study_grid.hpp: case_a --preset
+//                       default, a 40-chord domain, two nose levels, 1024 cells per chord at
+//                       the nose, moving walls fading).
+// Counters: MLUPS, the cell updates of all levels of all timed coarse steps over the sum of
+// their times (wall-time rate); MLUPS_median, the same from the median coarse step;
+// body_fraction, the share of the run time that the body adds to the bare grid of the same
+// layout, real type and threads (from the median times of the same run).
 // Also what a long run adds (cases/checkpoint.hpp): the divergence check of every level
-// (done once per output sample) as a fraction of a coarse step, and a checkpoint's state
-// image and its HDF5 write.
+// (done once per output sample) as a fraction of a coarse step (medians), and a checkpoint's
+// state image and its HDF5 write.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "bench/bench_util.hpp"
+#include "bench/study_grid.hpp"
 #include "cases/body_flow.hpp"
 
 using namespace lbstall;
@@ -26,24 +36,34 @@ const char* name(Body b) { return b == Body::none ? "grid_only" : b == Body::fix
 
 bodyflow::Setup study_setup() { return bodyflow::airfoil_setup(bodyflow::pitching_study_spec()); }
 
-// Median seconds per coarse step of each variant, for the fraction (filled as they run).
-double median_seconds[3] = {0, 0, 0};
+enum class Layout { study256, case_a_nose2 };
+const char* name(Layout l) { return l == Layout::study256 ? "airfoil256" : "airfoil256nose2"; }
+bodyflow::AirfoilSpec spec_of(Layout l) {
+  return l == Layout::study256 ? bodyflow::pitching_study_spec() : bench::case_a_spec(2);
+}
+bodyflow::Setup setup_of(Layout l) {
+  return l == Layout::study256 ? study_setup() : bench::case_a_setup(spec_of(l));
+}
+
+constexpr int kWarmup = 2, kIterations = 12;
+
+// Median seconds per coarse step of each layout and variant, for the fraction (filled as
+// they run; each real type and thread count runs grid_only first).
+double median_seconds[2][3] = {};
 
 template <typename T>
-void run(benchmark::State& state, Body body, int threads) {
+void run(benchmark::State& state, Layout layout, Body body, int threads) {
   bench::set_threads(threads);
-  bodyflow::Setup s = study_setup();
-  const bodyflow::AirfoilSpec spec = bodyflow::pitching_study_spec();
-  const double steps_per_t = spec.cells_per_chord / bodyflow::lattice_velocity(spec);
+  bodyflow::Setup s = setup_of(layout);
+  const bodyflow::AirfoilSpec spec = spec_of(layout);
   if (body == Body::pitching) {
-    const geometry::Pose start = s.body.pose();
-    // A pitch rate of 0.05 rad per c/U, about 12 deg into the motion.
-    s.motion = [start, steps_per_t](double steps) {
-      geometry::Pose p = start;
-      p.alpha = start.alpha + 0.14 + 0.05 * steps / steps_per_t;
-      p.alpha_dot = 0.05 / steps_per_t;
-      return p;
-    };
+    const double fine_steps = double((kWarmup + kIterations) << (bodyflow::total_levels(spec) - 1));
+    try {
+      s.motion = bench::pitch_up(s, spec, fine_steps);
+    } catch (const std::invalid_argument& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
   }
   std::unique_ptr<Grid<T>> bare;
   std::unique_ptr<bodyflow::BodyFlow<T>> flow;
@@ -57,18 +77,19 @@ void run(benchmark::State& state, Body body, int threads) {
     cells = flow->cell_updates_per_fine_step() * flow->fine_steps_per_advance();
   }
   auto advance = [&] { bare ? bare->advance() : flow->advance(); };
-  for (int k = 0; k < 2; ++k) advance();  // warm up
-  std::vector<double> times;
+  for (int k = 0; k < kWarmup; ++k) advance();
+  bench::Timings times;
   for (auto _ : state) {
     const auto t0 = bench::Clock::now();
     advance();
-    times.push_back(bench::seconds_since(t0));
+    times.add(bench::seconds_since(t0));
   }
-  const double med = bench::median(times);
-  median_seconds[static_cast<int>(body)] = med;
-  state.counters["MLUPS"] = cells / med / 1e6;
-  if (body != Body::none && median_seconds[0] > 0)
-    state.counters["body_fraction"] = 1 - median_seconds[0] / med;
+  const double med = times.median();
+  double* medians = median_seconds[static_cast<int>(layout)];
+  medians[static_cast<int>(body)] = med;
+  state.counters["MLUPS"] = cells * double(times.size()) / times.total() / 1e6;
+  state.counters["MLUPS_median"] = cells / med / 1e6;
+  if (body != Body::none && medians[0] > 0) state.counters["body_fraction"] = 1 - medians[0] / med;
 }
 
 // The divergence check and a checkpoint of the pitching flow, against its coarse step.
@@ -109,13 +130,15 @@ void run_safety(benchmark::State& state, bool checkpoint, int threads) {
 
 int main(int argc, char** argv) {
   return bench::run_main(argc, argv, []<typename T>(const char* real) {
-    for (int threads : {1, 2})
-      for (Body b : {Body::none, Body::fixed, Body::pitching}) {
-        const std::string nm = std::string("airfoil256/") + name(b) + "/" + real + "/threads:" + std::to_string(threads);
-        benchmark::RegisterBenchmark(nm.c_str(), [=](benchmark::State& st) { run<T>(st, b, threads); })
-            ->Iterations(12)
-            ->Unit(benchmark::kMillisecond);
-      }
+    for (Layout layout : {Layout::study256, Layout::case_a_nose2})
+      for (int threads : {1, 2})
+        for (Body b : {Body::none, Body::fixed, Body::pitching}) {
+          const std::string nm =
+              std::string(name(layout)) + "/" + name(b) + "/" + real + "/threads:" + std::to_string(threads);
+          benchmark::RegisterBenchmark(nm.c_str(), [=](benchmark::State& st) { run<T>(st, layout, b, threads); })
+              ->Iterations(kIterations)
+              ->Unit(benchmark::kMillisecond);
+        }
     for (bool checkpoint : {false, true}) {
       const std::string nm = std::string("airfoil256/") + (checkpoint ? "checkpoint" : "stability_check") + "/" + real +
                              "/threads:2";

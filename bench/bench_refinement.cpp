@@ -2,11 +2,13 @@
 // cells (finest 1024 x 640, then 640 x 448 and 448 x 352, each nested with 64-cell
 // margins), one coarse step per iteration. Counters:
 //   MLUPS           cell updates per second over all levels (level l updates 2^(2-l) times
-//                   per coarse step), median over iterations;
-//   solution_MLUPS  the same counting only cells not covered by a finer level;
-//   coupling_fraction  (time of a coarse step - time of the same sweeps on stand-alone
-//                   blocks) / the latter: what restriction, prolongation and sub-cycling
-//                   bookkeeping add, measured interleaved in the same run.
+//                   per coarse step), wall-time rate: the updates of all timed coarse steps
+//                   over the sum of their times;
+//   MLUPS_median    the same from the median time of a coarse step;
+//   solution_MLUPS  the wall-time rate counting only cells not covered by a finer level;
+//   coupling_fraction  (median time of a coarse step - median time of the same sweeps on
+//                   stand-alone blocks) / the latter: what restriction, prolongation and
+//                   sub-cycling bookkeeping add, measured interleaved in the same run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -24,7 +26,6 @@ using namespace lbstall;
 namespace {
 
 using bench::Clock;
-using bench::median;
 
 GridSpec hierarchy(CollisionKind kind) {
   GridSpec s;
@@ -69,20 +70,21 @@ void run(benchmark::State& state, CollisionKind kind, int threads) {
     step(*alone[l], grid.relaxation(l));
     if (l > 0) sweep_in_grid_order(l - 1);
   };
-  std::vector<double> step_s, sweeps_s;
+  bench::Timings steps, sweeps;
   for (auto _ : state) {
     auto t0 = Clock::now();
     grid.advance();
-    step_s.push_back(bench::seconds_since(t0));
+    steps.add(bench::seconds_since(t0));
     state.PauseTiming();
     t0 = Clock::now();
     sweep_in_grid_order(top);
-    sweeps_s.push_back(bench::seconds_since(t0));
+    sweeps.add(bench::seconds_since(t0));
     state.ResumeTiming();
   }
-  const double t = median(step_s), ts = median(sweeps_s);
-  state.counters["MLUPS"] = updates / t / 1e6;
-  state.counters["solution_MLUPS"] = solution / t / 1e6;
+  const double n = double(steps.size()), total = steps.total(), t = steps.median(), ts = sweeps.median();
+  state.counters["MLUPS"] = n * updates / total / 1e6;
+  state.counters["MLUPS_median"] = updates / t / 1e6;
+  state.counters["solution_MLUPS"] = n * solution / total / 1e6;
   state.counters["coupling_fraction"] = (t - ts) / ts;
   state.counters["cells"] = double(cells[0] + cells[1] + cells[2]);
 }
