@@ -7,6 +7,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LBSTALL_NATIVE "Compile for the build machine's ISA (-march=native)" ON)
+# With LBSTALL_NATIVE=OFF, an ISA to compile for instead of the compiler's default, e.g.
+# x86-64-v3 (AVX2 + FMA) for valgrind, which lacks AVX-512 (bench/callgrind_step.sh).
+set(LBSTALL_MARCH "" CACHE STRING "With LBSTALL_NATIVE=OFF: -march value (empty: the compiler's default)")
 option(LBSTALL_OPENMP "Use OpenMP threads over lattice rows" ON)
 set(LBSTALL_REAL "double" CACHE STRING "Stored real type of the case binaries: float or double")
 set_property(CACHE LBSTALL_REAL PROPERTY STRINGS float double)
@@ -22,6 +25,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # -std=c++20 (no GNU extensions) turns FMA contraction off in GCC; the kernels want it.
 add_compile_options(-Wall -Wextra -fopenmp-simd -ffp-contract=fast)
+if(LBSTALL_NATIVE AND NOT LBSTALL_MARCH STREQUAL "")
+  message(FATAL_ERROR "LBSTALL_MARCH='${LBSTALL_MARCH}' needs -DLBSTALL_NATIVE=OFF (native would override it)")
+endif()
+if(NOT LBSTALL_MARCH STREQUAL "")
+  add_compile_options(-march=${LBSTALL_MARCH})
+endif()
 if(LBSTALL_NATIVE)
   add_compile_options(-march=native)
   # GCC 12 defaults to 256-bit vectors even where AVX-512 exists; the compute-heavier RR and
