@@ -85,6 +85,10 @@ void Parser::fail(const std::string& name, const std::string& reason) const {
   std::exit(2);
 }
 
+void Parser::warn(const std::string& name, const std::string& reason) const {
+  std::cerr << program_ << ": " << name << ": warning: " << reason << "\n";
+}
+
 void Parser::print_help() const {
   std::cout << "usage: " << program_ << " [options]\n\n" << summary_ << "\n\noptions:\n";
   std::cout << "  --help                 this text\n";

@@ -29,6 +29,8 @@ class Parser {
 
   // "--name: reason" on stderr, exit code 2.
   [[noreturn]] void fail(const std::string& name, const std::string& reason) const;
+  // "--name: warning: reason" on stderr, and the run goes on.
+  void warn(const std::string& name, const std::string& reason) const;
   // The same for an error of the libraries whose message starts with the flag to blame,
   // "--name: reason" (boundary/, control/ and the case helpers throw those); any other
   // message is blamed on `fallback`.

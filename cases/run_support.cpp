@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -27,7 +28,19 @@ void RunFlags::check_run_flags(const cli::Parser& cli, double t_end) {
   if (threads < 0 || threads > 4096) cli.fail("--threads", "must be in [0, 4096]");
   checkpoint.check(cli, t_end, out);
 #ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
+  // More threads than cores spin-wait on each other at every barrier of the sweeps. The
+  // runtime reads its wait policy (OMP_WAIT_POLICY) when it loads, before main (libgomp's
+  // initialize_env is a constructor), so it cannot be made passive here: cap at the cores
+  // this process may use. The flag's value is kept as given (the run file records it).
+  const int cores = omp_get_num_procs();
+  int use = threads;
+  if (threads > cores) {
+    cli.warn("--threads", std::to_string(threads) + " is more than the " + std::to_string(cores) +
+                              " cores (omp_get_num_procs); using " + std::to_string(cores) +
+                              " (more would spin-wait oversubscribed)");
+    use = cores;
+  }
+  if (use > 0) omp_set_num_threads(use);
 #else
   if (threads > 1) cli.fail("--threads", "this build has no OpenMP (LBSTALL_OPENMP=OFF)");
 #endif

@@ -27,7 +27,8 @@ add_test(NAME taylor_green_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_b
          "--re -1 --> --re" "--ma 0.3 --> --ma" "--ma 0 --> --ma" "--tau 0.5 --> --tau"
          "--tau 0.3 --collision bgk --> --tau" "--collision foo --> --collision"
          "--real half --> --real" "--t-end 0 --> --t-end" "--t-end nan --> --t-end"
-         "--threads -1 --> --threads" "--out --> --out" "--n --> --n" "--n 1e99 --> --n")
+         "--threads -1 --> --threads" "--out --> --out" "--n --> --n" "--n 1e99 --> --n"
+         "--n 8 --t-end 0.05 --threads 4096 ==> --threads: warning: 4096 is more than the")
 set_tests_properties(taylor_green_bad_input PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME taylor_green_run_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_taylor_green_run.sh
          $<TARGET_FILE:taylor_green> ${PROJECT_SOURCE_DIR}/postproc)
