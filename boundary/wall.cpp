@@ -85,11 +85,17 @@ struct Bounce {
   geometry::Vec2 uw{0, 0};   // wall velocity at the cut
 };
 
+// The density of node (x, y) after its collision (what the moving-wall term weighs).
 template <typename T>
-Bounce bounce(const Block<T>& b, const Walls& walls, int x, int y, int i, double q, bool fluid_behind) {
-  using namespace d2q9;
+double post_collision_density(const Block<T>& b, int x, int y) {
   double rho = 1;
-  for (int j = 0; j < Q; ++j) rho += double(b.post_collision(x, y, j));
+  for (int j = 0; j < d2q9::Q; ++j) rho += double(b.post_collision(x, y, j));
+  return rho;
+}
+
+template <typename T>
+Bounce bounce(const Block<T>& b, const Walls& walls, int x, int y, int i, double q, bool fluid_behind, double rho) {
+  using namespace d2q9;
   Bounce r;
   r.uw = walls.velocity_at(x + q * cx[i], y + q * cy[i]);
   const double moving = 2 * w[i] * rho * (cx[i] * r.uw[0] + cy[i] * r.uw[1]) / cs2;
@@ -142,6 +148,7 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
   using namespace d2q9;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(links_.size());
   const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(fade_links_.size());
+  const std::ptrdiff_t cells = static_cast<std::ptrdiff_t>(link_cells_.size());
   returning_.resize(links_.size());
   fade_returning_.resize(fade_links_.size());
   exchange_fx_.resize(links_.size() + fade_links_.size());
@@ -153,9 +160,14 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
 #pragma omp parallel
   {
 #pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
+    // Over link cells (their links are consecutive): one density per cell, not per link.
+    for (std::ptrdiff_t c = 0; c < cells; ++c) {
+      const std::size_t first = link_cells_[c];
+      const std::size_t end = c + 1 < cells ? link_cells_[c + 1] : links_.size();
+      const double rho = post_collision_density(b, links_[first].x, links_[first].y);
+      for (std::size_t k = first; k < end; ++k) {
       const links::Link& L = links_[k];
-      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, fluid(L.x - cx[L.i], L.y - cy[L.i]));
+      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, fluid(L.x - cx[L.i], L.y - cy[L.i]), rho);
       returning_[k] = static_cast<T>(r.back);
       // Populations are stored shifted (g = f - w). The rest state's part of the exchange,
       // 2 w_i c_i per link (the u_w terms cancel), sums to zero over a closed wall, so it is
@@ -166,11 +178,12 @@ void WallBoundary<T>::bounce_back(Block<T>& b) {
       const double f_out = r.out, f_in = double(returning_[k]);
       fx[k] = (cx[L.i] - r.uw[0]) * f_out + (cx[L.i] + r.uw[0]) * f_in;
       fy[k] = (cy[L.i] - r.uw[1]) * f_out + (cy[L.i] + r.uw[1]) * f_in;
+      }
     }
 #pragma omp for schedule(static)
     for (std::ptrdiff_t k = 0; k < nf; ++k) {
       const links::Link& L = fade_links_[k];
-      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, true);
+      const Bounce r = bounce(b, walls_, L.x, L.y, L.i, L.q, true, post_collision_density(b, L.x, L.y));
       const double streamed = double(b.incoming(L.x, L.y, opposite[L.i])), a = fade_weight_[k];
       fade_returning_[k] = static_cast<T>((1 - a) * streamed + a * r.back);
       // What the blend adds to the fluid's momentum, the wall loses (the shift cancels).
@@ -405,10 +418,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       out.push_back({x, y, static_cast<std::uint8_t>(i), q});
     }
   });
-  link_cells_.clear();
-  for (std::size_t k = 0; k < links_.size(); ++k)
-    if (k == 0 || links_[k].x != links_[k - 1].x || links_[k].y != links_[k - 1].y)
-      link_cells_.push_back(static_cast<std::uint32_t>(k));
+  index_link_cells();
   link_part_.resize(links_.size());
   const std::ptrdiff_t nl = static_cast<std::ptrdiff_t>(links_.size());
 #pragma omp parallel for schedule(static) if (nl > 1024)
@@ -435,12 +445,22 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
 }
 
 template <typename T>
+void WallBoundary<T>::index_link_cells() {
+  link_cells_.clear();
+  for (std::size_t k = 0; k < links_.size(); ++k)
+    if (k == 0 || links_[k].x != links_[k - 1].x || links_[k].y != links_[k - 1].y)
+      link_cells_.push_back(static_cast<std::uint32_t>(k));
+}
+
+template <typename T>
 void WallBoundary<T>::rebuild_band() {
   // Every cell within two cells (Chebyshev) of a link's fluid cell: where the surface may
   // be after a step of less than half a cell, with the neighbours its links need. Marked
   // in parallel, then gathered row by row over the link cells' box: the band comes out in
-  // row-major order whatever the thread count.
+  // row-major order whatever the thread count. The marks stay (near_wall_cells()) until
+  // the next band replaces them.
   constexpr int kReach = 2;
+  for (const std::int32_t c : band_) in_band_[c] = 0;  // the last band's marks
   band_.clear();
   if (link_cells_.empty()) return;
   int x0 = nx_, y0 = ny_, x1 = -1, y1 = -1;
@@ -461,9 +481,7 @@ void WallBoundary<T>::rebuild_band() {
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
       const std::int32_t c = y * nx_ + x;
-      if (!in_band_[c]) continue;
-      in_band_[c] = 0;
-      band_.push_back(c);
+      if (in_band_[c]) band_.push_back(c);
     }
 }
 
@@ -563,6 +581,7 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   in.get_exact(phi_stamp_, cells, "the level stamps");
   in.get(stamp_);
   in.get(band_);
+  std::fill(in_band_.begin(), in_band_.end(), 0);
   in.get_exact(cut_history_, 8 * cells, "the last cuts");
   in.get(box_);
   solid_box_ = {box_.x0, box_.y0, box_.x1, box_.y1};
@@ -582,6 +601,8 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
       throw io::StateError("state image: a fading link out of range");
   for (const std::int32_t c : band_)
     if (c < 0 || static_cast<std::size_t>(c) >= phi_.size()) throw io::StateError("state image: a wall cell outside the block");
+  for (const std::int32_t c : band_) in_band_[c] = 1;
+  index_link_cells();
   walls_ = placed;
   returning_.resize(links_.size());
   fade_returning_.resize(fade_links_.size());

@@ -164,6 +164,11 @@ class WallBoundary {
   // A box {x0, y0, x1, y1} of cells that holds every solid cell (half-open), current after
   // each move: what lbm's Grid::set_body reads with solid_cells().
   const std::array<int, 4>* solid_box() const { return &solid_box_; }
+  // 1 where a cell lies within two cells of a link's fluid cell (the band), else 0,
+  // row-major like solid_cells(): every fluid cell within two cells of a solid one is
+  // marked (the cell between them is solid or has a link), so the coupling reads its
+  // fluid weights' "near a wall" from here instead of searching 5 x 5 neighbours.
+  const std::uint8_t* near_wall_cells() const { return in_band_.data(); }
   // The part of the wall whose momentum this block reports (a body on several refinement
   // levels, each counting its own part so that the levels' sum counts every piece of wall
   // once): links whose wall point x_f + q c_i, and retired or refilled cells whose centre,
@@ -202,6 +207,7 @@ class WallBoundary {
   // cached, so that parallel link cuts only read shared state).
   double sampled_phi(const Walls& walls, int x, int y) const;
   void rebuild_band();
+  void index_link_cells();  // link_cells_ from links_
   void build_fade_links(const Walls& walls);
   void bounce_back(Block<T>& b);
   void refill_cell(Block<T>& b, int x, int y, const Walls& walls, WallLoad& load, const geometry::Vec2& centre);
@@ -222,7 +228,7 @@ class WallBoundary {
   std::vector<double> exchange_fx_, exchange_fy_;  // each link's momentum exchange, summed after
   std::vector<std::uint8_t> is_fresh_;
   // Level values cached per step (valid where phi_stamp_ == stamp_), and the band of cells
-  // re-classified each step (in_band_ marks membership while it is built, else all 0).
+  // re-classified each step (in_band_ marks its members: near_wall_cells()).
   std::vector<double> phi_;
   std::vector<std::uint32_t> phi_stamp_;
   std::vector<std::uint8_t> in_band_;

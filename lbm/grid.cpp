@@ -333,13 +333,7 @@ float Grid<T>::fluid_weight(int l, int x, int y) const {
   const std::array<int, 4>& box = *lev.solid_box;
   if (x < box[0] - 2 || x >= box[2] + 2 || y < box[1] - 2 || y >= box[3] + 2) return 1;
   if (solid(l, x, y)) return 0;
-  bool near = false;
-  for (int dy = -2; dy <= 2 && !near; ++dy)
-    for (int dx = -2; dx <= 2 && !near; ++dx) {
-      const int u = x + dx, v = y + dy;
-      near = u >= 0 && u < lev.rect.nx && v >= 0 && v < lev.rect.ny && solid(l, u, v);
-    }
-  if (!near) return 1;
+  if (!lev.near[static_cast<std::size_t>(y) * lev.rect.nx + x]) return 1;
   const double s = std::clamp(lev.distance(x, y) / kWallRamp, 0.0, 1.0);
   return static_cast<float>(s * s * (3 - 2 * s));
 }
