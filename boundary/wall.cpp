@@ -43,7 +43,7 @@ WallBoundary<T>::WallBoundary(int nx, int ny, Refill refill)
 template <typename T>
 void WallBoundary<T>::place(const Walls& walls) {
   std::fill(tags_.begin(), tags_.end(), CellTag::fluid);
-  band_.clear();
+  forget_band();
   classify(walls, nullptr);
 }
 
@@ -230,7 +230,7 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
     double own_q[d2q9::Q] = {};
     for (std::size_t k = first; k < last; ++k) own_q[links_[k].i] = links_[k].q;
     const geometry::Vec2 g = level_gradient(walls, x, y);
-    const double gn = std::hypot(g[0], g[1]);
+    const double gn = std::sqrt(g[0] * g[0] + g[1] * g[1]);  // not hypot: 5x dearer, no overflow here
     if (!(gn > 0)) return;
     const double d = phi_[static_cast<std::size_t>(y) * nx_ + x] / gn;  // distance to the wall (cells)
     if (!(d < walls.fade)) return;
@@ -332,7 +332,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       for (int i = 1; i < d2q9::Q; ++i) {
         const int nx = x + d2q9::cx[i], ny = y + d2q9::cy[i];
         if (nx >= 0 && nx < nx_ && ny >= 0 && ny < ny_ && phi_stamp_[ny * nx_ + nx] != stamp_) {
-          band_.clear();
+          forget_band();
           classify(walls, b);
           return;
         }
@@ -388,7 +388,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       // linear function instead of ~10); else the whole link.
       CutHistory& h = cut_history_[static_cast<std::size_t>(c) * 8 + (i - 1)];
       const bool recent = h.stamp + 1 == stamp_;  // cut in the previous step
-      const double reach = 1.5 * walls.max_step_displacement / std::hypot(double(cx), double(cy)) + 1e-9;
+      const double reach = 1.5 * walls.max_step_displacement / (cx != 0 && cy != 0 ? std::sqrt(2.0) : 1.0) + 1e-9;
       double q = -1;
       if (recent && h.before > 0 && std::isfinite(walls.max_step_displacement)) {
         const double x0 = 2 * h.last - h.before;
@@ -445,6 +445,12 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
 }
 
 template <typename T>
+void WallBoundary<T>::forget_band() {
+  for (const std::int32_t c : band_) in_band_[c] = 0;
+  band_.clear();
+}
+
+template <typename T>
 void WallBoundary<T>::index_link_cells() {
   link_cells_.clear();
   for (std::size_t k = 0; k < links_.size(); ++k)
@@ -460,8 +466,7 @@ void WallBoundary<T>::rebuild_band() {
   // row-major order whatever the thread count. The marks stay (near_wall_cells()) until
   // the next band replaces them.
   constexpr int kReach = 2;
-  for (const std::int32_t c : band_) in_band_[c] = 0;  // the last band's marks
-  band_.clear();
+  forget_band();
   if (link_cells_.empty()) return;
   int x0 = nx_, y0 = ny_, x1 = -1, y1 = -1;
   for (const std::uint32_t k : link_cells_) {

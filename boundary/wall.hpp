@@ -208,6 +208,7 @@ class WallBoundary {
   double sampled_phi(const Walls& walls, int x, int y) const;
   void rebuild_band();
   void index_link_cells();  // link_cells_ from links_
+  void forget_band();       // band_ emptied, its marks cleared
   void build_fade_links(const Walls& walls);
   void bounce_back(Block<T>& b);
   void refill_cell(Block<T>& b, int x, int y, const Walls& walls, WallLoad& load, const geometry::Vec2& centre);

@@ -410,7 +410,7 @@ class BodyFlow {
   double wall_distance(int l, double x, double y) const {
     const boundary::Walls& w = levels_[l]->wall.walls();
     const double gx = w.level_at(x + 0.5, y) - w.level_at(x - 0.5, y), gy = w.level_at(x, y + 0.5) - w.level_at(x, y - 0.5);
-    const double g = std::hypot(gx, gy);
+    const double g = std::sqrt(gx * gx + gy * gy);  // not hypot: 5x dearer, no overflow here
     return g > 0 ? w.level_at(x, y) / g : w.level_at(x, y);
   }
 
