@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #ifdef _OPENMP
 #include <omp.h>
@@ -483,11 +484,20 @@ void WallBoundary<T>::rebuild_band() {
       for (int x = std::max(L.x - kReach, 0); x <= std::min(L.x + kReach, nx_ - 1); ++x)
         std::atomic_ref<std::uint8_t>(in_band_[static_cast<std::size_t>(y) * nx_ + x]).store(1, std::memory_order_relaxed);
   }
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const std::int32_t c = y * nx_ + x;
-      if (in_band_[c]) band_.push_back(c);
+  // The band is a thin strip in its box: skip eight unmarked cells at a time.
+  for (int y = y0; y <= y1; ++y) {
+    const std::int32_t row = y * nx_;
+    int x = x0;
+    for (; x + 8 <= x1 + 1; x += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, &in_band_[row + x], sizeof word);
+      if (word == 0) continue;
+      for (int k = 0; k < 8; ++k)
+        if (in_band_[row + x + k]) band_.push_back(row + x + k);
     }
+    for (; x <= x1; ++x)
+      if (in_band_[row + x]) band_.push_back(row + x);
+  }
 }
 
 template <typename T>
