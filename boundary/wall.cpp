@@ -430,9 +430,6 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
   build_fade_links(walls);
   rebuild_band();
   box_ = box;
-  // Solid cells lie inside the walls' box: a cell the body left was next to its links, so
-  // re-tagged fluid above (or the whole box and the previous one were scanned).
-  solid_box_ = {box.x0, box.y0, box.x1, box.y1};
   walls_ = walls;
   if (fresh.empty()) return;
   // Fresh cells are refilled from fluid neighbours that are not fresh themselves.
@@ -599,7 +596,6 @@ void WallBoundary<T>::load_state(io::StateReader& in, const Walls& placed) {
   std::fill(in_band_.begin(), in_band_.end(), 0);
   in.get_exact(cut_history_, 8 * cells, "the last cuts");
   in.get(box_);
-  solid_box_ = {box_.x0, box_.y0, box_.x1, box_.y1};
   if (link_part_.size() != links_.size() || fade_weight_.size() != fade_links_.size() ||
       fade_part_.size() != fade_links_.size())
     throw io::StateError("state image: inconsistent wall data");

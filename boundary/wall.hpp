@@ -57,7 +57,6 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -161,9 +160,6 @@ class WallBoundary {
   CellTag tag(int x, int y) const { return tags_[static_cast<std::size_t>(y) * nx_ + x]; }
   // The tags as bytes (0 fluid, 1 solid), row-major: what lbm's Grid::set_solid_cells reads.
   const std::uint8_t* solid_cells() const { return reinterpret_cast<const std::uint8_t*>(tags_.data()); }
-  // A box {x0, y0, x1, y1} of cells that holds every solid cell (half-open), current after
-  // each move: what lbm's Grid::set_body reads with solid_cells().
-  const std::array<int, 4>* solid_box() const { return &solid_box_; }
   // 1 where a cell lies within two cells of a link's fluid cell (the band), else 0,
   // row-major like solid_cells(): every fluid cell within two cells of a solid one is
   // marked (the cell between them is solid or has a link), so the coupling reads its
@@ -243,7 +239,6 @@ class WallBoundary {
   };
   std::vector<CutHistory> cut_history_;
   links::Box box_{0, 0, 0, 0};
-  std::array<int, 4> solid_box_{0, 0, 0, 0};
   Ownership own_;
   Walls walls_;  // as placed
   StepExchange exchange_;

@@ -140,7 +140,7 @@ class BodyFlow {
       lw.spreader.steps = s.impulse_spreading_steps;
       lw.wall.set_ownership(ownership(l));
       lw.wall.place(walls_of(lw.body, l));
-      grid_.set_body(l, lw.wall.solid_cells(), lw.wall.solid_box(), lw.wall.near_wall_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
+      grid_.set_body(l, lw.wall.solid_cells(), lw.wall.near_wall_cells(), [this, l](double x, double y) { return wall_distance(l, x, y); });
       links_ += lw.wall.links().size();
     }
     if (links_ == 0) throw SetupError(SetupError::Kind::no_links, "too coarse: the body cuts no lattice link");

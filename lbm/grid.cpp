@@ -329,10 +329,8 @@ template <typename T>
 float Grid<T>::fluid_weight(int l, int x, int y) const {
   const Level& lev = levels_[l];
   if (!lev.solid) return 1;
-  // No solid cell within two cells: the wall is more than kWallRamp away.
-  const std::array<int, 4>& box = *lev.solid_box;
-  if (x < box[0] - 2 || x >= box[2] + 2 || y < box[1] - 2 || y >= box[3] + 2) return 1;
   if (solid(l, x, y)) return 0;
+  // No solid cell within two cells: the wall is more than kWallRamp away.
   if (!lev.near[static_cast<std::size_t>(y) * lev.rect.nx + x]) return 1;
   const double s = std::clamp(lev.distance(x, y) / kWallRamp, 0.0, 1.0);
   return static_cast<float>(s * s * (3 - 2 * s));

@@ -146,14 +146,11 @@ class Grid {
   // cells, > 0 in the fluid) at a cell centre (x, y), which the coupling evaluates only at
   // its stencil cells within two cells of a solid one. The coupling stencils then read
   // fluid cells only (see the notes at the top). nullptr: the level has no solid cells.
-  // `solid_box` {x0, y0, x1, y1}, kept current by the caller like `solid`: every solid cell
-  // lies in [x0, x1) x [y0, y1), so the coupling skips the search for solid neighbours
-  // everywhere else (most of every interface ring). `near` (nx * ny bytes, kept current
-  // too): non-zero at least at every fluid cell within two cells of a solid one.
-  void set_body(int l, const std::uint8_t* solid, const std::array<int, 4>* solid_box, const std::uint8_t* near,
+  // `near` (nx * ny bytes, kept current like `solid`): non-zero at least at every fluid
+  // cell within two cells of a solid one; the distance is evaluated there only.
+  void set_body(int l, const std::uint8_t* solid, const std::uint8_t* near,
                 std::function<double(double, double)> distance) {
     levels_[l].solid = solid;
-    levels_[l].solid_box = solid_box;
     levels_[l].near = near;
     levels_[l].distance = std::move(distance);
   }
@@ -179,7 +176,6 @@ class Grid {
     std::unique_ptr<Block<T>> block;
     std::unique_ptr<Interface> fine;  // coupling to level l - 1, null on level 0
     const std::uint8_t* solid = nullptr;  // set_body
-    const std::array<int, 4>* solid_box = nullptr;
     const std::uint8_t* near = nullptr;
     std::function<double(double, double)> distance;
   };
