@@ -46,6 +46,8 @@ if(LBSTALL_NATIVE)
 endif()
 
 find_package(HDF5 REQUIRED COMPONENTS C)
+# The case binaries' command line and config files (Debian: libcli11-dev, header-only).
+find_package(CLI11 CONFIG REQUIRED)
 if(LBSTALL_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()

@@ -1,7 +1,7 @@
 # cases/: one binary per case, plus the small library they share (flags, progress, run files).
 add_library(lbstall_cases_common cli.cpp run_support.cpp checkpoint.cpp)
 target_include_directories(lbstall_cases_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lbstall_cases_common PUBLIC lbstall_io)
+target_link_libraries(lbstall_cases_common PUBLIC lbstall_io PRIVATE CLI11::CLI11)
 target_compile_definitions(lbstall_cases_common PRIVATE LBSTALL_VERSION_STRING="${LBSTALL_VERSION_STRING}")
 
 add_executable(taylor_green taylor_green.cpp)

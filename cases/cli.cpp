@@ -1,10 +1,15 @@
 #include "cases/cli.hpp"
 
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <memory>
 
 namespace lbstall::cli {
 
@@ -29,34 +34,64 @@ bool parse_int(const std::string& s, int& v) {
 }
 
 namespace {
+
 // Shortest text that reads back to the same double (0.1 -> "0.1").
 std::string format_double(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
+
+// An option's value the option's own parser refused; thrown from CLI11's callbacks and
+// turned into Parser::fail's line.
+struct FlagError {
+  std::string flag, reason;
+};
+
+// --help as lbstall has always printed it: "  --name VALUE   help [default: X]", one line
+// per flag (tests/fuzz_flags.py reads the flags from it), grouped by concern.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    return opt->get_expected_max() == 0 ? "" : " VALUE";
+  }
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    if (opt->get_expected_max() == 0) return opt->get_description();
+    return opt->get_description() + " [default: " + opt->get_default_str() + "]";
+  }
+};
+
+// A text value a config file cannot hold: CLI11's reader cuts a line at '#' and does not
+// unescape quotes.
+bool writable_as_toml(const std::string& text) {
+  return text.find_first_of("\"#\n\r") == std::string::npos;
+}
+
 }  // namespace
 
 Parser::Parser(std::string program, std::string summary)
     : program_(std::move(program)), summary_(std::move(summary)) {}
 
+void Parser::group(std::string heading) { group_ = std::move(heading); }
+
 void Parser::add(Option o) {
+  o.group = group_;
   o.default_text = o.get();
   options_.push_back(std::move(o));
 }
 
 void Parser::option(const std::string& name, double& value, const std::string& help) {
-  add({name, help, "", false, [&value](const std::string& s) { return parse_double(s, value); },
-       [&value] { return format_double(value); }});
+  add({name, help, "", "", false, false, nullptr,
+       [&value](const std::string& s) { return parse_double(s, value); }, [&value] { return format_double(value); }});
 }
 
 void Parser::option(const std::string& name, int& value, const std::string& help) {
-  add({name, help, "", false, [&value](const std::string& s) { return parse_int(s, value); },
+  add({name, help, "", "", false, false, nullptr, [&value](const std::string& s) { return parse_int(s, value); },
        [&value] { return std::to_string(value); }});
 }
 
 void Parser::option(const std::string& name, std::string& value, const std::string& help) {
-  add({name, help, "", false,
+  add({name, help, "", "", false, true, nullptr,
        [&value](const std::string& s) {
          value = s;
          return true;
@@ -65,12 +100,19 @@ void Parser::option(const std::string& name, std::string& value, const std::stri
 }
 
 void Parser::flag(const std::string& name, bool& value, const std::string& help) {
-  add({name, help, "", true,
-       [&value](const std::string&) {
-         value = true;
-         return true;
-       },
+  add({name, help, "", "", true, false, &value, [](const std::string&) { return true; },
        [&value] { return std::string(value ? "true" : "false"); }});
+}
+
+const Parser::Option* Parser::find(const std::string& name) const {
+  for (const auto& o : options_)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+bool Parser::is_text(const std::string& name) const {
+  const Option* o = find(name);
+  return o && o->is_text;
 }
 
 void Parser::fail_from(const std::exception& e, const std::string& fallback) const {
@@ -89,50 +131,161 @@ void Parser::warn(const std::string& name, const std::string& reason) const {
   std::cerr << program_ << ": " << name << ": warning: " << reason << "\n";
 }
 
-void Parser::print_help() const {
-  std::cout << "usage: " << program_ << " [options]\n\n" << summary_ << "\n\noptions:\n";
-  std::cout << "  --help                 this text\n";
-  for (const auto& o : options_) {
-    std::string head = "  --" + o.name + (o.is_switch ? "" : " VALUE");
-    if (head.size() < 24) head.resize(24, ' ');
-    std::cout << head << " " << o.help;
-    if (!o.is_switch) std::cout << " [default: " << o.default_text << "]";
-    std::cout << "\n";
+// The rules lbstall's command lines keep that CLI11 alone does not: no positional
+// arguments, a value flag takes the next argument unless it looks like a flag (so that a
+// forgotten value is not silently the next flag's name), a switch takes no "=value", and
+// "--" is not an end-of-flags marker. Records which flags the command line gives (they
+// win over the config file's).
+void Parser::check_arguments(int argc, const char* const* argv) {
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--help" || arg == "-h") continue;
+    if (arg.rfind("--", 0) != 0) fail(arg, "unexpected argument (flags are --name VALUE)");
+    std::string key = arg.substr(2);
+    const auto eq = key.find('=');
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) key = key.substr(0, eq);
+    const Option* o = find(key);
+    const bool known = o || key == "config" || key == "write-config";
+    if (!known) fail("--" + key, "unknown flag");
+    given_.push_back(key);
+    if (o && o->is_switch) {
+      if (inline_value) fail("--" + key, "is a switch and takes no value");
+      continue;
+    }
+    if (inline_value) continue;
+    double number;
+    if (a + 1 >= argc || (std::string(argv[a + 1]).rfind("--", 0) == 0 && !parse_double(argv[a + 1], number)))
+      fail("--" + key, "missing value");
+    ++a;
+  }
+}
+
+void Parser::parse_with_cli11(int argc, const char* const* argv) {
+  CLI::App app(summary_, program_);
+  auto formatter = std::make_shared<HelpFormatter>();
+  std::size_t width = 0;
+  for (const auto& o : options_) width = std::max(width, o.name.size() + (o.is_switch ? 0 : 6));
+  formatter->column_width(std::max<std::size_t>(width + 6, 30));  // "  --" + name + two blanks
+  app.formatter(formatter);
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.set_help_flag();  // added last, below, so that the groups come in registration order
+
+  for (auto& o : options_) {
+    if (o.is_switch) {
+      app.add_flag("--" + o.name, *o.switch_value, o.help)->group(o.group);
+      continue;
+    }
+    const bool from_command_line = std::count(given_.begin(), given_.end(), o.name) > 0;
+    auto apply = [this, &o, from_command_line](const CLI::results_t& results) {
+      const std::string where = from_command_line ? "" : " (in " + config_file_ + ")";
+      if (!from_command_line && results.size() != 1)
+        throw FlagError{"--" + o.name, "takes one value, the config file gives " + std::to_string(results.size()) +
+                                           " (an array, or the key repeated)" + where};
+      for (const auto& text : results)  // repeated on the command line: each must parse, the last wins
+        if (!o.set(text)) throw FlagError{"--" + o.name, "cannot parse '" + text + "'" + where};
+      return true;
+    };
+    app.add_option("--" + o.name, CLI::callback_t(apply), o.help)
+        ->default_str(o.default_text)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+        ->group(o.group);
+  }
+  app.set_config("--config", "", "read options from this TOML file (name = value; the command line wins)")
+      ->group("Run");
+  app.add_option("--write-config", write_config_file_,
+                 "write every option of this run as TOML to this file and exit (a --config file that repeats it)")
+      ->configurable(false)
+      ->group("Run");
+  app.set_help_flag("-h,--help", "this text")->group("Run");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    std::exit(0);
+  } catch (const FlagError& e) {
+    fail(e.flag, e.reason);
+  } catch (const CLI::FileError&) {
+    fail("--config", "cannot read '" + config_file_ + "'");
+  } catch (const CLI::ConfigError& e) {
+    // CLI11's texts: "INI was not able to parse KEY", "KEY: This option is not allowed in
+    // a configuration file".
+    const std::string what = e.what(), unknown = "INI was not able to parse ", not_here = ": This option";
+    if (what.rfind(unknown, 0) == 0) {
+      std::string key = what.substr(unknown.size());
+      const std::string section_mark = ".++";  // CLI11's name for a [section] line
+      if (key.size() > section_mark.size() && key.compare(key.size() - 3, 3, section_mark) == 0)
+        fail("--config", "unknown section [" + key.substr(0, key.size() - 3) + "] in " + config_file_);
+      fail("--config", "unknown key '" + key + "' in " + config_file_);
+    }
+    if (const auto at = what.find(not_here); at != std::string::npos)
+      fail("--config", "'" + what.substr(0, at) + "' cannot be set in a config file (" + config_file_ + ")");
+    fail("--config", what + " (" + config_file_ + ")");
+  } catch (const CLI::ConversionError& e) {
+    // A switch's value in the config file that is not a truth value: "Could not convert:
+    // --name = VALUE".
+    const std::string what = e.what(), head = "Could not convert: ";
+    const auto eq = what.find(" = ");
+    if (what.rfind(head + "--", 0) == 0 && eq != std::string::npos)
+      fail(what.substr(head.size(), eq - head.size()),
+           "cannot parse '" + what.substr(eq + 3) + "' (in " + config_file_ + "; true or false)");
+    fail("--config", what + " (" + config_file_ + ")");
+  } catch (const CLI::ParseError& e) {
+    // Whatever else CLI11 refuses names its option first ("--name: ..."), or is the
+    // config file's (a switch's value there that is not a truth value, say).
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    if (what.rfind("--", 0) == 0 && colon != std::string::npos) fail(what.substr(0, colon), what.substr(colon + 2));
+    fail(config_file_.empty() ? "--help" : "--config", what);
   }
 }
 
 void Parser::parse(int argc, const char* const* argv) {
-  for (int a = 1; a < argc; ++a) {
-    std::string arg = argv[a];
-    if (arg == "--help" || arg == "-h") {
-      print_help();
-      std::exit(0);
+  check_arguments(argc, argv);
+  // The file's name, for the messages (CLI11 reads it).
+  for (int a = 1; a + 1 < argc; ++a)
+    if (std::string(argv[a]) == "--config") config_file_ = argv[a + 1];
+  for (int a = 1; a < argc; ++a)
+    if (std::string(argv[a]).rfind("--config=", 0) == 0) config_file_ = std::string(argv[a]).substr(9);
+  parse_with_cli11(argc, argv);
+  for (int a = 1; a < argc; ++a)
+    if (std::string(argv[a]) == "--write-config" || std::string(argv[a]).rfind("--write-config=", 0) == 0)
+      if (write_config_file_.empty()) fail("--write-config", "must not be empty");
+  // The options as given (with the defaults of the rest): the case's checks may fill in
+  // derived values (the checkpoint beside --out, say), which a config file should leave
+  // derived.
+  for (const auto& o : options_) parsed_values_.push_back(o.get());
+}
+
+Parser::ConfigText Parser::config_text() const {
+  ConfigText out;
+  out.text = "# " + program_ + ": every option of a run; `" + program_ +
+             " --config FILE` repeats it (flags given beside --config win over this file).\n";
+  std::string group;
+  for (std::size_t k = 0; k < options_.size(); ++k) {
+    const Option& o = options_[k];
+    if (o.group != group) {
+      group = o.group;
+      out.text += "\n# " + group + "\n";
     }
-    if (arg.rfind("--", 0) != 0) fail(arg, "unexpected argument (flags are --name VALUE)");
-    std::string key = arg.substr(2), text;
-    bool inline_value = false;
-    if (const auto eq = key.find('='); eq != std::string::npos) {
-      text = key.substr(eq + 1);
-      key = key.substr(0, eq);
-      inline_value = true;
-    }
-    Option* found = nullptr;
-    for (auto& o : options_)
-      if (o.name == key) found = &o;
-    if (!found) fail("--" + key, "unknown flag");
-    if (found->is_switch) {
-      if (inline_value) fail("--" + key, "is a switch and takes no value");
-      found->set("");
-      continue;
-    }
-    if (!inline_value) {
-      double number;
-      if (a + 1 >= argc || (std::string(argv[a + 1]).rfind("--", 0) == 0 && !parse_double(argv[a + 1], number)))
-        fail("--" + key, "missing value");
-      text = argv[++a];
-    }
-    if (!found->set(text)) fail("--" + key, "cannot parse '" + text + "'");
+    const std::string value = k < parsed_values_.size() ? parsed_values_[k] : o.get();
+    if (o.is_text && !writable_as_toml(value) && out.problem.empty())
+      out.problem = "--" + o.name + "'s value '" + value + "' holds a '\"' or '#', which a config file cannot";
+    out.text += o.name + " = " + (o.is_text ? "\"" + value + "\"" : value) + "\n";
   }
+  return out;
+}
+
+void Parser::write_config_if_asked() const {
+  if (write_config_file_.empty()) return;
+  const ConfigText config = config_text();
+  if (!config.problem.empty()) fail("--write-config", config.problem);
+  std::ofstream file(write_config_file_);
+  file << config.text;
+  file.close();
+  if (!file) fail("--write-config", "cannot write '" + write_config_file_ + "'");
+  std::exit(0);
 }
 
 std::vector<std::pair<std::string, std::string>> Parser::values() const {

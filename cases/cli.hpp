@@ -2,11 +2,17 @@
 // share: this command-line parser, progress reporting and run-file helpers. Case code
 // composes lbm/ (and later boundary/, control/); it never implements numerics itself.
 //
-// This header: a small flag parser. Every flag is "--name VALUE" (or a bare switch), has a
-// default and a help line; an unknown flag, a missing or malformed value, or a value the
-// case rejects is one line on stderr naming the flag, and exit code 2, before any work.
+// This header: the command line and config files of every case binary, on CLI11 (Debian's
+// libcli11-dev). Every flag is "--name VALUE" (or a bare switch), has a default, a help
+// line and a group of --help (resolution, motion, control, output, run). Every option can
+// also come from a TOML file (--config FILE: "name = value" lines; the command line wins
+// over the file), and --write-config FILE writes every effective option in that form, so
+// that `BINARY --config FILE` repeats a run. An unknown flag or key, a missing or malformed
+// value, or a value the case rejects is one line on stderr naming the flag, and exit code
+// 2, before any work.
 #pragma once
 
+#include <deque>
 #include <exception>
 #include <functional>
 #include <string>
@@ -19,13 +25,21 @@ class Parser {
  public:
   Parser(std::string program, std::string summary);
 
+  // The options registered after this call are listed under `heading` in --help.
+  void group(std::string heading);
+
   void option(const std::string& name, double& value, const std::string& help);
   void option(const std::string& name, int& value, const std::string& help);
   void option(const std::string& name, std::string& value, const std::string& help);
   void flag(const std::string& name, bool& value, const std::string& help);
 
-  // Parses argv; prints the help and exits 0 on --help; exits 2 on any error.
+  // Parses argv (and the --config file); prints the help and exits 0 on --help; exits 2
+  // on any error.
   void parse(int argc, const char* const* argv);
+
+  // --write-config FILE: writes every option's current value (values()) as TOML to FILE
+  // and exits 0. Called where the case's checks have all passed and before any output.
+  void write_config_if_asked() const;
 
   // "--name: reason" on stderr, exit code 2.
   [[noreturn]] void fail(const std::string& name, const std::string& reason) const;
@@ -36,21 +50,39 @@ class Parser {
   // message is blamed on `fallback`.
   [[noreturn]] void fail_from(const std::exception& e, const std::string& fallback) const;
 
-  // Every option's name and current value as text, for the run file's attributes.
+  // Every option's name and current value as text, for the run file's attributes and
+  // --write-config (the same set, in registration order).
   std::vector<std::pair<std::string, std::string>> values() const;
+
+  // True for a text option (--naca 0012 is text, not the number 12).
+  bool is_text(const std::string& name) const;
+
+  // The TOML text --write-config writes: every option as parse() left it (the command
+  // line and the config file over the defaults); `problem` names a text value a config
+  // file cannot hold ('"' or '#'), empty if none.
+  struct ConfigText {
+    std::string text, problem;
+  };
+  ConfigText config_text() const;
 
  private:
   struct Option {
-    std::string name, help, default_text;
-    bool is_switch;
+    std::string name, help, group, default_text;
+    bool is_switch = false, is_text = false;
+    bool* switch_value = nullptr;
     std::function<bool(const std::string&)> set;  // false if the text does not parse
     std::function<std::string()> get;
   };
   void add(Option o);
-  void print_help() const;
+  const Option* find(const std::string& name) const;
+  void check_arguments(int argc, const char* const* argv);
+  void parse_with_cli11(int argc, const char* const* argv);
 
-  std::string program_, summary_;
-  std::vector<Option> options_;
+  std::string program_, summary_, group_ = "Options";
+  std::deque<Option> options_;  // a deque: CLI11's callbacks keep references to its elements
+  std::vector<std::string> given_;  // flags given on the command line
+  std::string config_file_, write_config_file_;
+  std::vector<std::string> parsed_values_;  // every option's text right after parse()
 };
 
 // Strict parsers: the whole string must be a finite number / an integer in range.

@@ -64,9 +64,12 @@ void write_parameters(io::H5File& file, const cli::Parser& cli, const std::strin
   file.set_attribute("/", "case", case_name);
   file.set_attribute("/", "code_version", std::string(code_version()));
   file.set_attribute("/", "configuration", configuration(cli));
+  // The options as --write-config writes them: postproc/run_config.py RUN.h5 > RUN.toml,
+  // and `BINARY --config RUN.toml` repeats the run.
+  file.set_attribute("/", "config_toml", cli.config_text().text);
   for (const auto& [name, text] : cli.values()) {
     double v;
-    if (cli::parse_double(text, v))
+    if (!cli.is_text(name) && cli::parse_double(text, v))
       file.set_attribute("/", name, v);
     else
       file.set_attribute("/", name, text);

@@ -34,8 +34,9 @@ const char* code_version();
 // "--out: cannot create ..." naming the path.
 std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing = false);
 
-// Root attributes: case name, code version, every flag (numbers as float64, the rest as
-// text), and the configuration a restart must match (cases/checkpoint.hpp).
+// Root attributes: case name, code version, every flag (numbers as float64, text options
+// and switches as text), the configuration a restart must match (cases/checkpoint.hpp),
+// and the options as a config file (config_toml).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
 
 // Exits 2 naming `flag` if a run needing about `bytes` of memory would not fit in what the

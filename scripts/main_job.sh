@@ -23,7 +23,11 @@ for c in $list; do
   fi
   for mode in none bef lesp; do
     echo "== case_$c --control $mode $*"
-    "$build/cases/case_$c" --control "$mode" "${snap[@]}" --out "$out/case_${c}_$mode.h5" "$@"
+    # Every option of the run into a config file, then the run from it: `case_$c --config
+    # $out/case_${c}_$mode.toml` repeats it.
+    config="$out/case_${c}_$mode.toml"
+    "$build/cases/case_$c" --control "$mode" "${snap[@]}" --out "$out/case_${c}_$mode.h5" "$@" --write-config "$config"
+    "$build/cases/case_$c" --config "$config"
   done
   "$py" postproc/plot_study.py --baseline "$out/case_${c}_none.h5" --run bef="$out/case_${c}_bef.h5" \
     --run lesp="$out/case_${c}_lesp.h5" --out-prefix "$out/case_$c" --paper "$paper" --paper-end "$paper_end"
@@ -32,5 +36,5 @@ for c in $list; do
   for mode in none bef lesp; do
     "$py" postproc/animate.py "$out/case_${c}_$mode.h5" --out "$out/case_${c}_$mode.gif"
   done
-  echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, GIF animations, case_${c}_summary.md)"
+  echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, GIF animations, case_${c}_summary.md, a config file per run)"
 done

@@ -19,7 +19,7 @@ build=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}
 
 # Debian packages the build, the tests and the figures need.
-packages=(cmake make g++ git libhdf5-dev libeigen3-dev libgtest-dev libbenchmark-dev
+packages=(cmake make g++ git libhdf5-dev libeigen3-dev libgtest-dev libbenchmark-dev libcli11-dev
           python3-numpy python3-h5py python3-matplotlib python3-pil)
 missing=()
 for p in "${packages[@]}"; do

@@ -176,6 +176,10 @@ find_program(LBSTALL_PYTHON3 NAMES python3 REQUIRED)
 lbstall_script_test(fuzz_flags integration 300 ${LBSTALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_flags.py
                     $<TARGET_FILE:taylor_green> $<TARGET_FILE:cylinder> $<TARGET_FILE:static_airfoil>
                     $<TARGET_FILE:case_a> $<TARGET_FILE:case_b>)
+# Config files: --write-config then --config repeats each binary's run bitwise; the file's
+# keys are the flags and the run file's attributes; a flag beside --config wins.
+lbstall_script_test(config_files integration 120 ${LBSTALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_config.py
+                    $<TARGET_FILE_DIR:case_a>)
 # The longest tests first (a clean clone has no CTest cost data to order them by): with
 # -j2 the suite then ends with the short ones instead of waiting on a long one alone.
 set_tests_properties(static_airfoil_re1000 static_airfoil_surface PROPERTIES COST 200)

@@ -175,7 +175,8 @@ KNOWN_HOLES = set()
 # `BINARY --help | grep -c '^  --'` minus --help. Regression floors, not physics: a --help
 # the parser here no longer reads, or a flag removed, fails the fuzz instead of shrinking it
 # silently; whoever removes a flag on purpose lowers its floor.
-MIN_FLAGS = {"taylor_green": 16, "cylinder": 30, "static_airfoil": 29, "case_a": 39, "case_b": 44}
+# Issue 16 added --config and --write-config to every binary (+2).
+MIN_FLAGS = {"taylor_green": 18, "cylinder": 32, "static_airfoil": 31, "case_a": 41, "case_b": 46}
 # Runs every flag must get (counted by the label, which starts with the flag): a value flag
 # gets at least the 14 malformed and edge values plus a missing value and a flag-like value;
 # a switch "=1" and "twice".
@@ -437,7 +438,58 @@ class Fuzzer:
                 self.failures.append((f"{self.prog} {' '.join(args)}", f"names flags {self.prog} does not have: {missing}"))
                 continue
             self.run(" ".join(shlex.quote(a) for a in args), args, must_fail=expect is not None, expect_flag=expect)
+        self.fuzz_config()
         self.check_coverage()
+
+    def fuzz_config(self):
+        """Config files (issue 16): --write-config writes one that runs; an unknown key, a
+        malformed value, an array, a section, an unreadable file, or a flag beside it that
+        conflicts with the file's values: one line naming the key's flag (or --config), exit 2,
+        nothing written."""
+        good = os.path.join(self.fixtures, "good.toml")
+        rc, _ = self.run("--write-config (base)", ["--write-config", good])
+        if rc != 0 or not os.path.isfile(good):
+            self.failures.append((f"{self.prog} --write-config", "the base command line wrote no config file"))
+            return
+        with open(good) as f:
+            text = f.read()
+        keys = dict(re.findall(r"(?m)^([a-z0-9-]+) = (.*)$", text))
+        want = {f[0] for f in self.flags} - {"config", "write-config"}
+        if set(keys) != want:
+            self.failures.append((f"{self.prog} --write-config", f"keys differ from --help's flags: "
+                                  f"{sorted(set(keys) ^ want)}"))
+        self.run("--config (written)", ["--config", good], base=[])
+
+        numeric = next(k for k, v in keys.items() if re.fullmatch(r"-?[0-9][0-9.e+-]*", v) and k != "threads")
+        switch = next((f[0] for f in self.flags if f[1] == "switch"), None)
+        bad = [("unknown key", ["bogus-key = 1"], "--config"),
+               ("unknown section", ["[bogus]", "x = 1"], "--config"),
+               ("not configurable", ['config = "x.toml"'], "--config"),
+               ("malformed value", [f"{numeric} = abc"], f"--{numeric}"),
+               ("array value", [f"{numeric} = [1, 2]"], f"--{numeric}")]
+        for label, lines, expect in bad:
+            body = text if not lines[0].startswith(f"{numeric} =") else re.sub(
+                rf"(?m)^{re.escape(numeric)} = .*$\n", "", text)
+            path = os.path.join(self.fixtures, "bad.toml")
+            with open(path, "w") as f:
+                f.write(body + "".join(line + "\n" for line in lines))
+            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[])
+        if switch:
+            path = os.path.join(self.fixtures, "bad_switch.toml")
+            with open(path, "w") as f:
+                f.write(re.sub(rf"(?m)^{re.escape(switch)} = .*$", f"{switch} = maybe", text))
+            self.run(f"--config ({switch} = maybe)", ["--config", path], must_fail=True, expect_flag=f"--{switch}",
+                     base=[])
+        for missing in [os.path.join(self.fixtures, "missing.toml"), self.fixtures]:
+            self.run(f"--config <{os.path.basename(missing)}>", ["--config", missing], must_fail=True,
+                     expect_flag="--config", base=[])
+        # A flag on the command line that conflicts with the file's values: the combination's
+        # check names it, as without a file.
+        for args, expect in COMBINATIONS.get(self.prog, []):
+            if expect is not None and all(a in self.names for a in args if a.startswith("--")):
+                self.run("--config + " + " ".join(args), ["--config", good] + args, must_fail=True,
+                         expect_flag=expect, base=[])
+                break
 
     def check_coverage(self):
         """The fuzz ran what it says: every flag of --help, each with its runs."""
