@@ -28,9 +28,19 @@ import sys, h5py, numpy as np
 #   out         the two runs write files of different names;
 #   checkpoint  defaults to the --out name with .checkpoint.h5, so differs with it;
 #   restart     "" in the uninterrupted run, the checkpoint's name in the restarted one.
+# config_toml, the options as a config file, holds the same flags: compared line by line
+# without the excused flags' lines.
 EXCUSED = {"out", "checkpoint", "restart"} | set(sys.argv[3:])
 a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
 bad = []
+
+def config_lines(f):
+    text = f.attrs.get("config_toml")
+    text = text.decode() if isinstance(text, bytes) else text
+    return None if text is None else [l for l in text.split("\n") if l.split(" = ", 1)[0] not in EXCUSED]
+
+if config_lines(a) != config_lines(b):
+    bad.append("/@config_toml differs beyond the excused flags")
 
 def image(value):
     v = np.asarray(value)
@@ -61,7 +71,7 @@ def dataset(da, db, path):
             bad.append(f"{path}: {np.count_nonzero((ba != bb).any(axis=1))} of {va.size} values differ")
 
 def walk(ga, gb, path):
-    attrs(ga, gb, path or "/", EXCUSED if path == "" else set())
+    attrs(ga, gb, path or "/", EXCUSED | {"config_toml"} if path == "" else set())
     bad.extend(f"{path}/{k}: only in {sys.argv[1] if k in ga else sys.argv[2]}" for k in sorted(set(ga) ^ set(gb)))
     for k in sorted(set(ga) & set(gb)):
         xa, xb, p = ga[k], gb[k], path + "/" + k
