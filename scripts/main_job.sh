@@ -27,10 +27,13 @@ for c in $list; do
   done
   "$py" postproc/plot_study.py --baseline "$out/case_${c}_none.h5" --run bef="$out/case_${c}_bef.h5" \
     --run lesp="$out/case_${c}_lesp.h5" --out-prefix "$out/case_$c" --paper "$paper" --paper-end "$paper_end"
+  # The headline table, ours beside the paper's values (README.md, docs/results.md splice it).
+  "$py" postproc/results_table.py --case "$c" --baseline "$out/case_${c}_none.h5" --bef "$out/case_${c}_bef.h5" \
+    --lesp "$out/case_${c}_lesp.h5" --out "$out/case_${c}_headline.md" > /dev/null
   # An animation of each run from its snapshots (the angles above, the triggers and the
   # end; add e.g. --snapshot-every 0.1 to the extra flags for a smooth one).
   for mode in none bef lesp; do
     "$py" postproc/animate.py "$out/case_${c}_$mode.h5" --out "$out/case_${c}_$mode.gif"
   done
-  echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, GIF animations, case_${c}_summary.md)"
+  echo "== results in $out/ (HDF5 + XDMF for ParaView, PNG figures, GIF animations, case_${c}_summary.md, case_${c}_headline.md)"
 done
