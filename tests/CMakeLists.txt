@@ -79,7 +79,7 @@ lbstall_script_test(cylinder_benchmark physics 400 ${CMAKE_CURRENT_SOURCE_DIR}/c
 lbstall_script_test(cylinder_benchmark_bands validation 2400 ${CMAKE_CURRENT_SOURCE_DIR}/check_cylinder_benchmark.sh $<TARGET_FILE:cylinder> validation)
 # The same bands with KBC, the airfoil cases' operator: a test that fails where the code is
 # outside a band (issue 15): measured at D = 60 cd 5.5822 and cl 0.01083 inside, dp 2.9211
-# outside [2.93, 2.94] (2.899 at D = 40: docs/validation_cylinder.md), 6.5 min at 1 thread.
+# outside [2.93, 2.94] (2.899 at D = 40: docs/validation.md), 6.5 min at 1 thread.
 lbstall_script_test(cylinder_benchmark_bands_kbc validation 3600 ${CMAKE_CURRENT_SOURCE_DIR}/check_cylinder_benchmark.sh $<TARGET_FILE:cylinder> validation kbc)
 lbstall_script_test(cylinder_bad_input unit 60 ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.sh
          $<TARGET_FILE:cylinder>

@@ -37,10 +37,10 @@ for k in ("cl", "cd"):
 # pressure is dCp = 0.007-0.008 above the outflow's rho = 1 every Cp refers to (a 20-chord
 # domain; 0.0034 at 40 chords, where LESP at 64 cells reads +5%). Measured with the run
 # files' surface Cp and the coarsest level's density 0.5 c in from the inflow.
-# docs/tests.md, Known gaps.
+# docs/results.md, Known gaps.
 # BEF and its exact form are printed, not asserted: at this nose resolution (4 cells across
 # the leading-edge radius at 256) they have not converged (-34 / -74 / -136, growing; the
-# nose levels and docs/tests.md "Known gaps"); test_airfoil_stability and
+# nose levels and docs/results.md "Known gaps"); test_airfoil_stability and
 # static_airfoil_nose_patch check BEF where the nose is resolved.
 sys.exit(1 if fails else 0)
 PY

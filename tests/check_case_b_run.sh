@@ -301,7 +301,7 @@ for name in snaps:
     # The snapshot's alpha is the commanded alpha at its time (1e-9 deg: the same double).
     k = int(np.argmin(np.abs(t - g.attrs["t"])))
     assert t[k] == g.attrs["t"] and abs(g.attrs["alpha"] - ts["alpha"][k]) < 1e-9, (name, g.attrs["alpha"])
-for x in (t1, t2, t[-1]):  # a snapshot at every firing and at the end (docs/cases.md)
+for x in (t1, t2, t[-1]):  # a snapshot at every firing and at the end (docs/running.md)
     assert x in snap_t, (x, snap_t)
 surf = f["surface"]
 assert sorted(surf) == sorted(snaps)

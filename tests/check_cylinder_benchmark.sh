@@ -13,7 +13,7 @@
 # usage: check_cylinder_benchmark.sh BINARY [default|validation] [COLLISION (default rr)]
 #   default    (ctest label physics, ~45 s at 1 thread): D = 20 and 30 cells, U = 0.01.
 #              cd and dp at D = 30 against the published bands; cl, which is outside its band
-#              below D ~ 60 (measured, docs/validation_cylinder.md), against a convergence
+#              below D ~ 60 (measured, docs/validation.md), against a convergence
 #              trend toward the benchmark's converged value.
 #   validation (ctest -L validation, ~4 min at 1 thread): D = 60, U = 0.01: all three
 #              published bands.
@@ -73,7 +73,7 @@ inside("cd", cd, CD)
 # dp from the wall pressure the surface reconstruction gives at the two points (the former
 # density extrapolation from 1.5 and 2.5 cells, /timeseries/dp_probe, reads the
 # operator-dependent near-wall error and was outside the band at every D; notes in
-# docs/validation_cylinder.md).
+# docs/validation.md).
 inside("dp", dp, DP)
 if mode == "validation":
     inside("cl", cl, CL)

@@ -8,7 +8,7 @@
 # Layout (cheap, and the same far field at both resolutions): domain 80 D x 80 D (blockage
 # B = 1/80), centre 24 D from the inflow; the finest level (CELLS_PER_D) covers +-2.5 D round
 # the body, each coarser level 1 D more, the coarsest 5 cells per D (levels 3 at D = 20, 4
-# at D = 40). Measured (rr, D = 20, docs/validation_cylinder.md): a 40 x 40 D domain (centre
+# at D = 40). Measured (rr, D = 20, docs/validation.md): a 40 x 40 D domain (centre
 # 12 D from the inflow) raised St by 1.6%, cd by 2.1% and the cl amplitude by 4% against
 # this one; a 2.5-cells-per-D coarsest level (one level more) lowered the cl amplitude by
 # 0.6-1.8% and, in this domain, made the periods irregular (spread 7e-3 against 1.3e-3). U = 0.05 (Ma = 0.087). A transverse far-field pulse

@@ -10,7 +10,7 @@
 # balances the drag and the wake's momentum deficit): /timeseries/cp_upstream, 0.5 D from
 # the inflow on the centre line, measured 0.121 in a 30 D x 20 D domain (5% blockage), 0.071
 # at 60 x 40, 0.033 at 120 x 80 and 240 x 160. Against that level the front Cp was 1.271,
-# against the upstream pressure 1.150 (docs/validation_cylinder.md): the former test's
+# against the upstream pressure 1.150 (docs/validation.md): the former test's
 # 1.276 was the reference level, not the stagnation pressure. Here Cp is taken against the
 # upstream static pressure, the free-stream reference of a wind tunnel. That point is 39.5 D
 # upstream; in unbounded 2-D flow the wake's far field (a source of strength F/(rho U))
@@ -45,7 +45,7 @@ front, rear = cp[len(cp) // 2] - cp_up, cp[0] - cp_up
 # 3rd ed. 1999, ch. 9): solid blockage eps_s = (pi^2/12) B^2 (a circle's doublet and its
 # images in the side walls), wake blockage eps_w = (cd/4) B, cd_c = cd (1 - 3 eps_s - 2 eps_w).
 # Our lateral edges impose (U, 0), i.e. v = 0 as a slip wall does. Checked against our own
-# domain study (docs/validation_cylinder.md): cd 1.636 / 1.549 / 1.521 / 1.511 at 5 / 2.5 /
+# domain study (docs/validation.md): cd 1.636 / 1.549 / 1.521 / 1.511 at 5 / 2.5 /
 # 1.25 / 0.625% blockage extrapolate to ~1.505; the correction gives 1.506 from the 1.25% run.
 B = 1 / 80
 eps_s, eps_w = np.pi**2 / 12 * B**2, cd / 4 * B

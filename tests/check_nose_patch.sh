@@ -11,7 +11,7 @@
 #     Measured: 8.3% (-160.3 vs -148.1); the changes below: 76.2, then 58.6.
 #  2. BEF converges with the nose resolution: its change 256 -> 512 is smaller than its
 #     change 128 -> 256 (the issue asks that each change at least halve, on 512 / 1024 /
-#     2048; measured and reported in docs/nose_patch.md, not met, hence not asserted).
+#     2048; measured and reported in docs/validation.md, not met, hence not asserted).
 # usage: check_nose_patch.sh BINARY
 set -eu
 bin=$1

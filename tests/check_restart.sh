@@ -338,7 +338,7 @@ import h5py; f = h5py.File('div.h5', 'r'); print('diverged file readable:', f['t
 
 # A body case made unstable on purpose: a static airfoil at Re = 1e6 and Mach 0.29 on 32
 # cells per chord (tau - 1/2 = 1.6e-5) with the recursive-regularized operator, which does
-# not hold it (KBC is the one that runs such Re, docs/method.md), blows up near t = 2.3 of 4.
+# not hold it (KBC is the one that runs such Re, docs/methods.md), blows up near t = 2.3 of 4.
 # Exit 3; the message names the level and the place in x/c, y/c from the pivot, and the
 # run file holds the same in /divergence, its samples up to then and a last snapshot.
 "$sa" --cells-per-chord 32 --levels 2 --domain 6 --sponge 1 --alpha 20 --collision rr --re 1e6 --ma 0.29 \
