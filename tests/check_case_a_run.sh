@@ -79,6 +79,18 @@ grep -q 'a.h5:/snapshots/000000' "$dir/a.xmf"
 for f in kinematics sensors loads; do [ -s "$dir/fig_$f.png" ]; done
 grep -q '| bef |' "$dir/fig_summary.md"
 ls "$dir"/fig_vorticity_bef_*.png >/dev/null
+# The headline table (postproc/results_table.py): spliced between its markers, the rest of
+# the file kept, the trigger time the one in /events, the figure drawn; no markers: exit 2.
+printf 'head\n<!-- results_table.py case_a begin -->\nold\n<!-- results_table.py case_a end -->\ntail\n' > "$dir/doc.md"
+"$py" "$post/results_table.py" --baseline "$dir/a.h5" --bef "$dir/a.h5" --lesp "$dir/a.h5" \
+  --splice "$dir/doc.md" --figure "$dir/study.png" >/dev/null
+t_star=$("$py" -c "import h5py, sys; print(f\"{h5py.File(sys.argv[1], 'r')['events'].attrs['t_trigger']:.3f}\")" "$dir/a.h5")
+if ! { head -1 "$dir/doc.md" | grep -qx head && tail -1 "$dir/doc.md" | grep -qx tail && ! grep -qx old "$dir/doc.md" \
+       && grep -q "^| trigger time t\* \[c/U\] | — | $t_star | $t_star |" "$dir/doc.md" && [ -s "$dir/study.png" ]; }; then
+  echo "FAIL: results_table.py: t* $t_star not in the spliced table:"; cat "$dir/doc.md"; exit 1
+fi
+rc=0; "$py" "$post/results_table.py" --baseline "$dir/a.h5" --bef "$dir/a.h5" --lesp "$dir/a.h5" --splice "$dir/a.xmf" 2>/dev/null >/dev/null || rc=$?
+[ $rc -eq 2 ] || { echo "FAIL: results_table.py --splice without markers: rc $rc"; exit 1; }
 # The animation (postproc/animate.py): one GIF frame per field snapshot; a bad --out is
 # refused with exit 2 and one line.
 "$py" "$post/animate.py" "$dir/a.h5" --out "$dir/a.gif" >/dev/null
