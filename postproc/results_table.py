@@ -222,8 +222,14 @@ def figure(base, bef, lesp, bef_path, out):
     fig = plt.figure(figsize=(11, 4.8))
     ax_f = fig.add_axes([0.06, 0.12, 0.48, 0.78])
     for (w, overlay), e in layers:
-        im = ax_f.imshow(w, origin="lower", extent=e, cmap=cmap, vmin=-vmax, vmax=vmax, interpolation="none")
-        ax_f.imshow(overlay, origin="lower", extent=e, interpolation="none")
+        im = ax_f.imshow(w, origin="lower", extent=e, cmap=cmap, vmin=-vmax, vmax=vmax, interpolation="nearest")
+        solid = overlay[..., 3] > 0
+        if solid.any():  # the grey of the solid cells, cropped to them (a transparent edge resamples to a line)
+            rows, cols = np.where(solid.any(axis=1))[0], np.where(solid.any(axis=0))[0]
+            r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+            hx, hy = (e[1] - e[0]) / solid.shape[1], (e[3] - e[2]) / solid.shape[0]
+            ax_f.imshow(overlay[r0:r1, c0:c1], origin="lower", interpolation="nearest",
+                        extent=(e[0] + c0 * hx, e[0] + c1 * hx, e[2] + r0 * hy, e[2] + r1 * hy))
     e0 = layers[0][1]  # the airfoil's level
     ax_f.set_xlim(max(-0.45, e0[0]), min(0.95, e0[1]))
     ax_f.set_ylim(max(-0.42, e0[2]), min(0.38, e0[3]))
