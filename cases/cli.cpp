@@ -206,39 +206,45 @@ void Parser::parse_with_cli11(int argc, const char* const* argv) {
     std::exit(0);
   } catch (const FlagError& e) {
     fail(e.flag, e.reason);
-  } catch (const CLI::FileError&) {
-    fail("--config", "cannot read '" + config_file_ + "'");
-  } catch (const CLI::ConfigError& e) {
-    // CLI11's texts: "INI was not able to parse KEY", "KEY: This option is not allowed in
-    // a configuration file".
-    const std::string what = e.what(), unknown = "INI was not able to parse ", not_here = ": This option";
+  } catch (const CLI::ParseError& e) {
+    fail_from_cli11(e);
+  }
+}
+
+// CLI11's own refusals, as "--flag: reason" (config files mostly: the pre-scan and the
+// options' parsers catch the command line's).
+void Parser::fail_from_cli11(const CLI::ParseError& error) const {
+  const std::string what = error.what(), in_file = " (" + config_file_ + ")";
+  if (dynamic_cast<const CLI::FileError*>(&error)) fail("--config", "cannot read '" + config_file_ + "'");
+  if (dynamic_cast<const CLI::ConfigError*>(&error)) {
+    // CLI11's texts: "INI was not able to parse KEY" (KEY.++ for a [section] line), "KEY:
+    // This option is not allowed in a configuration file".
+    const std::string unknown = "INI was not able to parse ", section_mark = ".++", not_here = ": This option";
     if (what.rfind(unknown, 0) == 0) {
-      std::string key = what.substr(unknown.size());
-      const std::string section_mark = ".++";  // CLI11's name for a [section] line
-      if (key.size() > section_mark.size() && key.compare(key.size() - 3, 3, section_mark) == 0)
-        fail("--config", "unknown section [" + key.substr(0, key.size() - 3) + "] in " + config_file_);
+      const std::string key = what.substr(unknown.size());
+      if (key.size() > section_mark.size() && key.compare(key.size() - section_mark.size(), section_mark.size(),
+                                                          section_mark) == 0)
+        fail("--config", "unknown section [" + key.substr(0, key.size() - section_mark.size()) + "] in " +
+                             config_file_);
       fail("--config", "unknown key '" + key + "' in " + config_file_);
     }
     if (const auto at = what.find(not_here); at != std::string::npos)
-      fail("--config", "'" + what.substr(0, at) + "' cannot be set in a config file (" + config_file_ + ")");
-    fail("--config", what + " (" + config_file_ + ")");
-  } catch (const CLI::ConversionError& e) {
+      fail("--config", "'" + what.substr(0, at) + "' cannot be set in a config file" + in_file);
+    fail("--config", what + in_file);
+  }
+  if (dynamic_cast<const CLI::ConversionError*>(&error)) {
     // A switch's value in the config file that is not a truth value: "Could not convert:
     // --name = VALUE".
-    const std::string what = e.what(), head = "Could not convert: ";
+    const std::string head = "Could not convert: ";
     const auto eq = what.find(" = ");
     if (what.rfind(head + "--", 0) == 0 && eq != std::string::npos)
       fail(what.substr(head.size(), eq - head.size()),
            "cannot parse '" + what.substr(eq + 3) + "' (in " + config_file_ + "; true or false)");
-    fail("--config", what + " (" + config_file_ + ")");
-  } catch (const CLI::ParseError& e) {
-    // Whatever else CLI11 refuses names its option first ("--name: ..."), or is the
-    // config file's (a switch's value there that is not a truth value, say).
-    const std::string what = e.what();
-    const auto colon = what.find(": ");
-    if (what.rfind("--", 0) == 0 && colon != std::string::npos) fail(what.substr(0, colon), what.substr(colon + 2));
-    fail(config_file_.empty() ? "--help" : "--config", what);
   }
+  // Whatever else CLI11 refuses names its option first ("--name: ..."), or is the file's.
+  const auto colon = what.find(": ");
+  if (what.rfind("--", 0) == 0 && colon != std::string::npos) fail(what.substr(0, colon), what.substr(colon + 2));
+  fail(config_file_.empty() ? "--help" : "--config", what);
 }
 
 void Parser::parse(int argc, const char* const* argv) {

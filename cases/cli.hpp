@@ -19,6 +19,10 @@
 #include <utility>
 #include <vector>
 
+namespace CLI {
+class ParseError;
+}
+
 namespace lbstall::cli {
 
 class Parser {
@@ -77,6 +81,7 @@ class Parser {
   const Option* find(const std::string& name) const;
   void check_arguments(int argc, const char* const* argv);
   void parse_with_cli11(int argc, const char* const* argv);
+  [[noreturn]] void fail_from_cli11(const CLI::ParseError& error) const;
 
   std::string program_, summary_, group_ = "Options";
   std::deque<Option> options_;  // a deque: CLI11's callbacks keep references to its elements
