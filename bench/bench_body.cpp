@@ -11,7 +11,7 @@
 // their times (wall-time rate); MLUPS_median, the same from the median coarse step;
 // body_fraction, the share of the run time that the body adds to the bare grid of the same
 // layout, real type and threads (from the median times of the same run).
-// Also what a long run adds (cases/checkpoint.hpp): the divergence check of every level
+// Also what a long run adds (cases/driver/checkpoint.hpp): the divergence check of every level
 // (done once per output sample) as a fraction of a coarse step (medians), and a checkpoint's
 // state image and its HDF5 write.
 #include <benchmark/benchmark.h>
@@ -25,7 +25,7 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/study_grid.hpp"
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 
 using namespace lbstall;
 

@@ -23,8 +23,8 @@
 #include <string>
 
 #include "bench/study_grid.hpp"
-#include "cases/body_flow.hpp"
-#include "cases/cli.hpp"
+#include "cases/driver/body_flow.hpp"
+#include "cases/driver/cli.hpp"
 
 using namespace lbstall;
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 #include "control/controller.hpp"
 #include "control/kinematics.hpp"
 

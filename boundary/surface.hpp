@@ -137,7 +137,7 @@ struct SurfaceValues {
 
 // Reconstructs every point of `points` for `body` (its pose in block coordinates); with
 // `only`, just the points where it is non-zero (the others stay NaN): a body on several
-// refinement levels reads each point on its own level (cases/body_flow.hpp).
+// refinement levels reads each point on its own level (cases/driver/body_flow.hpp).
 template <typename T>
 SurfaceValues measure_surface(const Block<T>& b, const WallBoundary<T>& wall, const geometry::RigidBody& body,
                               const Surface& surface, const FlowScales& scales,

@@ -53,7 +53,7 @@
 // cells only, from solid_cells(): lbm/grid.hpp.) The walls are described at the half step
 // (position and velocity at t + 1/2), which keeps the scheme second order in time for
 // moving bodies. A body on several refinement levels has one WallBoundary per level, each
-// in its level's own cells and steps (cases/body_flow.hpp).
+// in its level's own cells and steps (cases/driver/body_flow.hpp).
 #pragma once
 
 #include <algorithm>

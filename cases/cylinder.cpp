@@ -24,10 +24,10 @@
 #include <string>
 
 
-#include "cases/body_flow.hpp"
-#include "cases/checkpoint.hpp"
-#include "cases/cli.hpp"
-#include "cases/run_support.hpp"
+#include "cases/driver/body_flow.hpp"
+#include "cases/driver/checkpoint.hpp"
+#include "cases/driver/cli.hpp"
+#include "cases/driver/run_support.hpp"
 
 using namespace lbstall;
 

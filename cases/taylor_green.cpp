@@ -12,8 +12,8 @@
 #include <new>
 #include <string>
 
-#include "cases/checkpoint.hpp"
-#include "cases/run_support.hpp"
+#include "cases/driver/checkpoint.hpp"
+#include "cases/driver/run_support.hpp"
 #include "cases/taylor_green.hpp"
 #include "lbm/io/snapshot.hpp"
 #include "lbm/kernel.hpp"

@@ -21,7 +21,7 @@ function(lbstall_test name label)
     return()
   endif()
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE lbstall_lbm lbstall_cases_common GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE lbstall_lbm lbstall_driver GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label}
                        TIMEOUT ${LBSTALL_GTEST_TIMEOUT_${label}} ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()

@@ -21,9 +21,9 @@ section() { echo "== $* (at ${SECONDS} s)"; }  # the log shows where the time go
 same() {
   "$py" - "$@" <<'PY'
 import sys, h5py, numpy as np
-# Every flag is a root attribute of the run file (cases/run_support.cpp, write_parameters),
+# Every flag is a root attribute of the run file (cases/driver/run_support.cpp, write_parameters),
 # with the values of the file's last invocation; only flags a restart may change
-# (kRestartFree, cases/checkpoint.cpp) can differ between an uninterrupted and a restarted
+# (kRestartFree, cases/driver/checkpoint.cpp) can differ between an uninterrupted and a restarted
 # run. These three always do here:
 #   out         the two runs write files of different names;
 #   checkpoint  defaults to the --out name with .checkpoint.h5, so differs with it;

@@ -1,4 +1,4 @@
-// A cylinder in a periodic box of fluid, at rest or moving, through cases/body_flow.hpp:
+// A cylinder in a periodic box of fluid, at rest or moving, through cases/driver/body_flow.hpp:
 // the drag histories the moving-body tests (test_moving_body.cpp and its validation twin)
 // compare.
 #pragma once
@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 
 namespace lbstall::testing {
 

@@ -14,7 +14,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 
 #include <vector>
 

@@ -580,7 +580,7 @@ TEST(Controller, BadParametersNameTheirFlag) {
 }
 
 TEST(Controller, SavedAndLoadedMidResumptionContinuesBitwise) {
-  // A checkpoint (cases/checkpoint.hpp) of the controller while it resumes, loaded into a
+  // A checkpoint (cases/driver/checkpoint.hpp) of the controller while it resumes, loaded into a
   // fresh controller of the same parameters: the two then command bitwise the same alpha,
   // alpha_dot, alpha_ddot, states and events through the re-arm and the second trigger
   // (the Case B scenario of the test above).

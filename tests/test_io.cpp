@@ -270,7 +270,7 @@ TEST_F(IoTest, XdmfReferencesGridsTimesAndDatasets) {
 }
 
 TEST_F(IoTest, ReopensReadsBackTruncatesAndRemovesForRestarts) {
-  // What a restart does to a run file (cases/checkpoint.cpp resume_run_file): reopen it,
+  // What a restart does to a run file (cases/driver/checkpoint.cpp resume_run_file): reopen it,
   // read attributes and series back, cut a series, remove groups and attributes, append.
   const fs::path file = dir_ / "run.h5";
   {

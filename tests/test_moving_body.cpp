@@ -1,4 +1,4 @@
-// Physics tests of moving bodies (boundary/wall.hpp through cases/body_flow.hpp): Galilean
+// Physics tests of moving bodies (boundary/wall.hpp through cases/driver/body_flow.hpp): Galilean
 // invariance of the moving-wall bounce-back and momentum exchange, and the smoothness of
 // the force on a body that uncovers and covers cells (refill).
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <vector>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 #include "tests/moving_cylinder.hpp"
 
 #ifdef _OPENMP
@@ -41,7 +41,7 @@ TEST(MovingBody, CylinderAcrossALevelInterfaceIsGalileanAndBetweenItsResolutions
   // diameter): D = 20 coarse cells, 40 fine, U = 0.05, Re = 30 (tau 0.6 coarse, 0.7 fine),
   // periodic box 240 x 120 coarse cells, the fine level a band 8 ... 232 x 60 ... 100 coarse
   // cells wide, so the interface cuts the body along the whole path of the moving frame.
-  // The body lies on both levels (cases/body_flow.hpp), the coupling reads fluid cells only
+  // The body lies on both levels (cases/driver/body_flow.hpp), the coupling reads fluid cells only
   // (lbm/grid.hpp), and each level reports the momentum exchange of its part of the wall.
   // 1. Galilean invariance across the interface: at rest in fluid moving at U, and moving at
   //    -U through fluid at rest, the drags in windows of 0.5 D/U after the first D/U agree

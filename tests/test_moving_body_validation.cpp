@@ -3,7 +3,7 @@
 // outside a band the test fails, and the README says so).
 #include <gtest/gtest.h>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/body_flow.hpp"
 #include "tests/moving_cylinder.hpp"
 
 using namespace lbstall;

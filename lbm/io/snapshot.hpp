@@ -37,7 +37,7 @@ template <typename T>
 std::vector<XdmfGrid> write_grid_snapshot(H5File& file, const std::string& group, const Grid<T>& grid, double t,
                                           const Scales& finest, const std::vector<std::vector<double>>* fluid = nullptr);
 
-// The sidecar's grid list in a checkpoint (cases/checkpoint.hpp), and back.
+// The sidecar's grid list in a checkpoint (cases/driver/checkpoint.hpp), and back.
 void save_xdmf_grids(StateWriter& out, const std::vector<XdmfGrid>& grids);
 std::vector<XdmfGrid> load_xdmf_grids(StateReader& in);
 

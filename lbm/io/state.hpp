@@ -1,4 +1,4 @@
-// lbm/io: the byte image of a run's state for checkpoints (cases/checkpoint.hpp). Each
+// lbm/io: the byte image of a run's state for checkpoints (cases/driver/checkpoint.hpp). Each
 // stateful object writes its members with a StateWriter and reads them back, in the same
 // order, with a StateReader; sections named by the writer are checked by the reader, and
 // every read is bounds-checked, so a truncated, corrupted or foreign image is a

@@ -1,7 +1,3 @@
-// cases/: one binary per study case (validation cases, Case A, Case B) and what they
-// share: this command-line parser, progress reporting and run-file helpers. Case code
-// composes lbm/ (and later boundary/, control/); it never implements numerics itself.
-//
 // This header: a small flag parser. Every flag is "--name VALUE" (or a bare switch), has a
 // default and a help line; an unknown flag, a missing or malformed value, or a value the
 // case rejects is one line on stderr naming the flag, and exit code 2, before any work.

@@ -1,4 +1,4 @@
-#include "cases/checkpoint.hpp"
+#include "cases/driver/checkpoint.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "cases/run_support.hpp"
+#include "cases/driver/run_support.hpp"
 
 namespace lbstall::run {
 namespace {

@@ -1,6 +1,6 @@
-#include "cases/run_support.hpp"
+#include "cases/driver/run_support.hpp"
 
-#include "cases/checkpoint.hpp"
+#include "cases/driver/checkpoint.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "cases/checkpoint.hpp"
-#include "cases/cli.hpp"
+#include "cases/driver/checkpoint.hpp"
+#include "cases/driver/cli.hpp"
 #include "lbm/io/hdf5_file.hpp"
 
 namespace lbstall::run {
@@ -35,7 +35,7 @@ const char* code_version();
 std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing = false);
 
 // Root attributes: case name, code version, every flag (numbers as float64, the rest as
-// text), and the configuration a restart must match (cases/checkpoint.hpp).
+// text), and the configuration a restart must match (cases/driver/checkpoint.hpp).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
 
 // Exits 2 naming `flag` if a run needing about `bytes` of memory would not fit in what the

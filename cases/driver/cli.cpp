@@ -1,4 +1,4 @@
-#include "cases/cli.hpp"
+#include "cases/driver/cli.hpp"
 
 #include <charconv>
 #include <cmath>

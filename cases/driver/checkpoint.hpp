@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "cases/cli.hpp"
+#include "cases/driver/cli.hpp"
 #include "lbm/io/hdf5_file.hpp"
 #include "lbm/io/state.hpp"
 
