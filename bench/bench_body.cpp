@@ -25,6 +25,7 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/study_grid.hpp"
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
 
 using namespace lbstall;

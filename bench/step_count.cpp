@@ -23,6 +23,7 @@
 #include <string>
 
 #include "bench/study_grid.hpp"
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
 #include "cases/driver/cli.hpp"
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
 #include "control/controller.hpp"
 #include "control/kinematics.hpp"

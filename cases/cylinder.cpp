@@ -25,9 +25,11 @@
 
 
 #include "cases/driver/body_flow.hpp"
+#include "cases/driver/body_output.hpp"
 #include "cases/driver/checkpoint.hpp"
 #include "cases/driver/cli.hpp"
 #include "cases/driver/run_support.hpp"
+#include "lbm/io/snapshot.hpp"
 
 using namespace lbstall;
 
@@ -73,51 +75,74 @@ double recirculation_length(const bodyflow::BodyFlow<T>& flow, double x_rear, do
   return std::isfinite(prev) && prev < 0 ? NAN : 0;  // reversed flow that does not reattach: no length
 }
 
+// Where the pressure probes sit (finest cells): the front and rear points of the surface
+// on the axis through the centre, at height y_probe.
+struct Probes {
+  double dp_front, dp_back, y_probe;
+};
+
+// One run: the flow, the run file and the time loop's position, which with the flow is what
+// a checkpoint holds (the run file holds only time series until the end).
 template <typename T>
-int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t,
-        double dp_front, double dp_back, double y_probe) {
-  // The grid's own layout checks (level sizes, nesting margins) the checks in main() do
-  // not foresee are --levels errors.
-  auto flow = bodyflow::make_flow<T>(cli, setup, o.setup == "unconfined" ? "--refined-half" : "--cells-per-diameter",
-                                     "--cells-per-diameter", "--levels");
+struct CylinderRun {
+  CylinderRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t,
+              const Probes& probes)
+      : o(o), cli(cli), setup(setup), steps_per_t(steps_per_t), probes(probes),
+        // The grid's own layout checks (level sizes, nesting margins) the checks in main()
+        // do not foresee are --levels errors.
+        flow(bodyflow::make_flow<T>(cli, setup, o.setup == "unconfined" ? "--refined-half" : "--cells-per-diameter",
+                                    "--cells-per-diameter", "--levels")),
+        checkpoints(o.checkpoint, "cylinder", config, steps_per_t / per) {}
+
+  const Options& o;
+  const cli::Parser& cli;
+  const bodyflow::Setup& setup;
+  const double steps_per_t;
+  const Probes probes;
+  std::unique_ptr<bodyflow::BodyFlow<T>> flow;
   const bool channel = o.setup == "channel";
   const double D = o.cells_per_diameter, U = o.u_lattice, q = 0.5 * U * U * D;  // rho = 1
   const int per = flow->fine_steps_per_advance();
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, "cylinder", config, steps_per_t / per);
-  // What a checkpoint holds: the flow and the loop's position (the run file holds only
-  // time series until the end).
+  run::Checkpointer checkpoints;
   long k0 = 0;
   std::uint64_t samples = 0;
-  auto save = [&](io::StateWriter& w, long k) {
+  const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
+  std::unique_ptr<io::H5File> file;
+  const boundary::Surface surface = boundary::circle_surface(geometry::Circle{0.5}, o.surface_points);
+
+  void save(io::StateWriter& w, long k) const {
     w.section("cylinder");
     flow->save_state(w);
     w.put(std::int64_t(k));
     w.put(samples);
-  };
-  const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
-  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+  }
+  run::Resumed load(io::StateReader& in) {
     in.section("cylinder");
     flow->load_state(in);
     k0 = static_cast<long>(in.get<std::int64_t>());
     in.get(samples);
     return run::Resumed{k0, samples, 0};
-  });
-  // A sidecar is written only with a divergence snapshot, which the restart removed.
-  if (o.checkpoint.restarting()) {
-    std::error_code ignored;
-    std::filesystem::remove(xmf, ignored);
   }
-  run::write_parameters(*file, cli, "cylinder");
-  file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
-  file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
-  const boundary::Surface surface = boundary::circle_surface(geometry::Circle{0.5}, o.surface_points);
-  file->create_group("/surface");
-  run::catch_stop_signals();
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
-  for (long k = k0 + 1; k <= total; ++k) {
+
+  // The run file, created or (restarting) continued, with its root attributes.
+  void open_outputs() {
+    file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) { return load(in); });
+    // A sidecar is written only with a divergence snapshot, which the restart removed.
+    if (o.checkpoint.restarting()) {
+      std::error_code ignored;
+      std::filesystem::remove(xmf, ignored);
+    }
+    run::write_parameters(*file, cli, "cylinder");
+    file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
+    file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
+    file->create_group("/surface");
+  }
+
+  // The far field before a step: the channel's inflow ramp, the unconfined kick.
+  void drive_far_field() {
     // Smooth start of the inflow, sin^2 over --ramp: an impulsive start rings the channel
     // with acoustic waves that its reflecting ends keep for tens of D/U.
     const double tr = flow->fine_steps() / steps_per_t / o.ramp;
@@ -129,93 +154,118 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
       const double tk = flow->fine_steps() / steps_per_t / o.kick;
       flow->far_field().uy = tk < 1 ? 0.1 * U * std::sin(std::numbers::pi * tk) : 0.0;
     }
-    flow->advance();
-    if (k % sample == 0 || k == total) {
-      const double t = flow->fine_steps() / steps_per_t;
-      const auto interval = flow->take_interval();
-      const auto& L = interval.load;
-      const double cd = L.fx / q, cl = L.fy / q;
-      file->append("/timeseries/t", t);
-      file->append("/timeseries/cd", cd);
-      file->append("/timeseries/cl", cl);
-      // Moment about the centre over q D^2, counter-clockwise positive (a cylinder has no
-      // nose to be up).
-      file->append("/timeseries/cm", L.mz / (q * D));
-      // Pressure + friction integrated over the reconstructed surface: a check of the exchange.
-      const boundary::SurfaceValues sv = flow->measure(surface, U, D);
-      const boundary::WallLoad F = boundary::surface_force(surface, sv, D, flow->body_now_in_block().pose().pivot);
-      file->append("/timeseries/cd_surface", F.fx / q);
-      file->append("/timeseries/cl_surface", F.fy / q);
-      if (k == total) bodyflow::write_surface(*file, "/surface/000000", surface, sv, flow->body_now_in_block().pose(), D, t);
-      if (setup.motion) {
-        file->append("/timeseries/fresh_cells", interval.fresh);
-        file->append("/timeseries/retired_cells", interval.retired);
-      }
-      if (channel) {
-        // The benchmark's points (0.15, 0.2) and (0.25, 0.2) are the front and rear
-        // points of the surface: dp from the wall pressure the least-squares reconstruction
-        // gives there (the points are uniform in angle from the rear; linear between them).
-        auto cp_at = [&](double angle) {
-          const double n = static_cast<double>(sv.cp.size()), kf = angle / (2 * std::numbers::pi) * n;
-          const std::size_t k0 = static_cast<std::size_t>(std::floor(kf)) % sv.cp.size(), k1 = (k0 + 1) % sv.cp.size();
-          const double a = kf - std::floor(kf);
-          return (1 - a) * sv.cp[k0] + a * sv.cp[k1];
-        };
-        file->append("/timeseries/dp", 0.5 * (cp_at(std::numbers::pi) - cp_at(0)));  // cp is over rho U^2 / 2
-        // The former estimate, kept for comparison: density extrapolated linearly from 1.5
-        // and 2.5 cells out along the axis. It reads the cells next to the wall, where the
-        // interpolated bounce-back leaves an operator-dependent density error: at D = 40,
-        // U = 0.01 it gave 2.917 (rr) and 2.903 (bgk) against 2.936 and 2.935 from the fit.
-        auto surface_rho = [&](double x, double dir) {
-          return 2.5 * flow->density_at(x + 1.5 * dir, y_probe) - 1.5 * flow->density_at(x + 2.5 * dir, y_probe);
-        };
-        const double dp = d2q9::cs2 * (surface_rho(dp_front, -1) - surface_rho(dp_back, 1)) / (U * U);
-        file->append("/timeseries/dp_probe", dp);
-      } else {
-        // The pressure upstream on the centre line, 0.5 D from the inflow edge, as a Cp
-        // against the far-field density the outflow and the sponges impose: the reference
-        // level of the surface Cp (which is against that density) in this finite domain.
-        const double rho_up = flow->density_at(0.5 * D, y_probe);
-        file->append("/timeseries/cp_upstream", d2q9::cs2 * (rho_up - 1) / (0.5 * U * U));
-        file->append("/timeseries/recirculation_length", recirculation_length(*flow, dp_back, y_probe, D));
-      }
-      ++samples;
-      if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, "D", U, std::isfinite(cd + cl),
-                                        samples % bodyflow::kCellCheckSamples == 0)) {
-        // The last state for inspection: every level, solid cells masked, lengths in D.
-        const std::vector<std::vector<double>> fluid = flow->fluid_masks();
-        const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
-        io::write_xdmf(xmf, o.out, grids);
-        file->flush();
-        return 3;
-      }
-      char note[96];
-      std::snprintf(note, sizeof note, "cd %.4f cl %+.4f", cd, cl);
-      progress.update(k * per, t, o.t_end, note);
-      file->flush();
-    }
-    const double t = flow->fine_steps() / steps_per_t;
-    if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
-      return code;
   }
-  progress.finish(o.t_end);
-  return 0;
+
+  // The time series at output sample t (the last one with the surface distributions).
+  void write_sample(double t, const typename bodyflow::BodyFlow<T>::Interval& interval, bool last) {
+    const auto& L = interval.load;
+    const double cd = L.fx / q, cl = L.fy / q;
+    file->append("/timeseries/t", t);
+    file->append("/timeseries/cd", cd);
+    file->append("/timeseries/cl", cl);
+    // Moment about the centre over q D^2, counter-clockwise positive (a cylinder has no
+    // nose to be up).
+    file->append("/timeseries/cm", L.mz / (q * D));
+    // Pressure + friction integrated over the reconstructed surface: a check of the exchange.
+    const boundary::SurfaceValues sv = flow->measure(surface, U, D);
+    const boundary::WallLoad F = boundary::surface_force(surface, sv, D, flow->body_now_in_block().pose().pivot);
+    file->append("/timeseries/cd_surface", F.fx / q);
+    file->append("/timeseries/cl_surface", F.fy / q);
+    if (last) bodyflow::write_surface(*file, "/surface/000000", surface, sv, flow->body_now_in_block().pose(), D, t);
+    if (setup.motion) {
+      file->append("/timeseries/fresh_cells", interval.fresh);
+      file->append("/timeseries/retired_cells", interval.retired);
+    }
+    if (channel)
+      write_channel_pressure(sv);
+    else
+      write_upstream_pressure();
+  }
+
+  // The benchmark's pressure difference dp, and the former probe estimate of it.
+  void write_channel_pressure(const boundary::SurfaceValues& sv) {
+    const double dp_front = probes.dp_front, dp_back = probes.dp_back, y_probe = probes.y_probe;
+    // The benchmark's points (0.15, 0.2) and (0.25, 0.2) are the front and rear
+    // points of the surface: dp from the wall pressure the least-squares reconstruction
+    // gives there (the points are uniform in angle from the rear; linear between them).
+    auto cp_at = [&](double angle) {
+      const double n = static_cast<double>(sv.cp.size()), kf = angle / (2 * std::numbers::pi) * n;
+      const std::size_t k0 = static_cast<std::size_t>(std::floor(kf)) % sv.cp.size(), k1 = (k0 + 1) % sv.cp.size();
+      const double a = kf - std::floor(kf);
+      return (1 - a) * sv.cp[k0] + a * sv.cp[k1];
+    };
+    file->append("/timeseries/dp", 0.5 * (cp_at(std::numbers::pi) - cp_at(0)));  // cp is over rho U^2 / 2
+    // The former estimate, kept for comparison: density extrapolated linearly from 1.5
+    // and 2.5 cells out along the axis. It reads the cells next to the wall, where the
+    // interpolated bounce-back leaves an operator-dependent density error: at D = 40,
+    // U = 0.01 it gave 2.917 (rr) and 2.903 (bgk) against 2.936 and 2.935 from the fit.
+    auto surface_rho = [&](double x, double dir) {
+      return 2.5 * flow->density_at(x + 1.5 * dir, y_probe) - 1.5 * flow->density_at(x + 2.5 * dir, y_probe);
+    };
+    const double dp = d2q9::cs2 * (surface_rho(dp_front, -1) - surface_rho(dp_back, 1)) / (U * U);
+    file->append("/timeseries/dp_probe", dp);
+  }
+
+  // Unconfined: the upstream reference pressure and the recirculation length.
+  void write_upstream_pressure() {
+    // The pressure upstream on the centre line, 0.5 D from the inflow edge, as a Cp
+    // against the far-field density the outflow and the sponges impose: the reference
+    // level of the surface Cp (which is against that density) in this finite domain.
+    const double rho_up = flow->density_at(0.5 * D, probes.y_probe);
+    file->append("/timeseries/cp_upstream", d2q9::cs2 * (rho_up - 1) / (0.5 * U * U));
+    file->append("/timeseries/recirculation_length", recirculation_length(*flow, probes.dp_back, probes.y_probe, D));
+  }
+
+  // The last state for inspection after a divergence: every level, solid cells masked,
+  // lengths in D.
+  void write_last_snapshot(double t) {
+    const std::vector<std::vector<double>> fluid = flow->fluid_masks();
+    const auto grids = io::write_grid_snapshot(*file, io::snapshot_group(0), flow->grid(), t, io::Scales{D, U, 0, 0}, &fluid);
+    io::write_xdmf(xmf, o.out, grids);
+    file->flush();
+  }
+
+  // The steps, output samples and checkpoints; the exit code.
+  int step_loop() {
+    run::catch_stop_signals();
+    run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+    for (long k = k0 + 1; k <= total; ++k) {
+      drive_far_field();
+      flow->advance();
+      if (k % sample == 0 || k == total) {
+        const double t = flow->fine_steps() / steps_per_t;
+        const auto interval = flow->take_interval();
+        const double cd = interval.load.fx / q, cl = interval.load.fy / q;
+        write_sample(t, interval, k == total);
+        ++samples;
+        if (bodyflow::report_divergence(*file, "cylinder", *flow, t, D, "D", U, std::isfinite(cd + cl),
+                                        samples % bodyflow::kCellCheckSamples == 0)) {
+          write_last_snapshot(t);
+          return 3;
+        }
+        char note[96];
+        std::snprintf(note, sizeof note, "cd %.4f cl %+.4f", cd, cl);
+        progress.update(k * per, t, o.t_end, note);
+        file->flush();
+      }
+      const double t = flow->fine_steps() / steps_per_t;
+      if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
+        return code;
+    }
+    progress.finish(o.t_end);
+    return 0;
+  }
+};
+
+template <typename T>
+int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t,
+        const Probes& probes) {
+  CylinderRun<T> cylinder(o, cli, setup, steps_per_t, probes);
+  cylinder.open_outputs();
+  return cylinder.step_loop();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
-  o.out = "cylinder.h5";
-  cli::Parser cli("cylinder",
-                  "Flow past a circular cylinder, fixed, rotating or oscillating in-line: the Schäfer-Turek\n"
-                  "channel benchmark or an unconfined cylinder. Writes /timeseries (t, cd, cl, and dp in\n"
-                  "the channel; cp_upstream and recirculation_length unconfined) and cm (moment about the\n"
-                  "centre over q D^2, counter-clockwise) to HDF5.\n"
-                  "Lengths in D, velocities in U, time in D/U, Re = U D / nu, with\n"
-                  "U the mean inflow velocity in the channel and the free stream when unconfined. Also the\n"
-                  "surface-integrated cd, cl (pressure + friction) and the last surface distributions\n"
-                  "(/surface/000000: angle s from the rear, counter-clockwise; cp, cf, omega_w, dpds).");
+void add_flags(cli::Parser& cli, Options& o) {
   cli.option("setup", o.setup, "channel | unconfined");
   cli.option("motion", o.motion, "fixed | rotating | oscillating | translating (upstream at U, for --freestream 0)");
   cli.option("re", o.re, "Reynolds number U D / nu (> 0)");
@@ -241,8 +291,11 @@ int main(int argc, char** argv) {
   cli.option("sample-every", o.sample_every, "time-series interval in D/U (> 0)");
   cli.option("surface-points", o.surface_points, "surface sample points (uniform in angle), >= 16");
   o.add_run_flags(cli, "D/U");
-  cli.parse(argc, argv);
+}
 
+// The checks of the flags (exit 2 naming the flag); --kc sets --amplitude and --frequency.
+// The collision operator and the refill they select.
+void check_flags(const cli::Parser& cli, Options& o, CollisionKind& kind, boundary::Refill& refill_kind) {
   const bool channel = o.setup == "channel";
   if (!channel && o.setup != "unconfined") cli.fail("--setup", "must be channel or unconfined, got '" + o.setup + "'");
   if (o.motion != "fixed" && o.motion != "rotating" && o.motion != "oscillating" && o.motion != "translating")
@@ -283,10 +336,10 @@ int main(int argc, char** argv) {
   if (!channel && !(2 * o.refined_half < std::min(o.domain_x, o.domain_y)))
     cli.fail("--refined-half", "the finest region must be smaller than the domain");
   if (o.sponge_cells < 0 || o.sponge_cells > 100000) cli.fail("--sponge-cells", "must be in [0, 100000]");
-  CollisionKind kind;
   if (!parse_collision(o.collision, kind)) cli.fail("--collision", "must be bgk, rr or kbc, got '" + o.collision + "'");
   const auto refill = boundary::parse_refill(o.refill);
   if (!refill) cli.fail("--refill", "must be extrapolated, equilibrium or none, got '" + o.refill + "'");
+  refill_kind = *refill;
   if (o.real != "float" && o.real != "double") cli.fail("--real", "must be float or double, got '" + o.real + "'");
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
   if (o.t_end * o.cells_per_diameter / o.u_lattice > 1e12) cli.fail("--t-end", "more than 1e12 lattice steps");
@@ -297,90 +350,84 @@ int main(int argc, char** argv) {
   if (channel && o.kick > 0) cli.fail("--kick", "applies to the unconfined setup only");
   if (o.kick > 0 && o.freestream == 0) cli.fail("--kick", "needs a free stream (--freestream > 0)");
   if (o.surface_points < 16 || o.surface_points > 100000) cli.fail("--surface-points", "must be in [16, 100000]");
-  o.check_run_flags(cli, o.t_end);
+}
 
+// The channel of the benchmark: one level between no-slip walls, parabolic inflow,
+// pressure outflow behind a sponge; the cylinder's centre (finest cells).
+geometry::Vec2 channel_layout(const Options& o, bodyflow::Setup& s) {
   const double D = o.cells_per_diameter, U = o.u_lattice;
-  double tau = 0;
-  try {
-    tau = bodyflow::finest_tau(U * D / o.re, kind);
-  } catch (const std::invalid_argument& e) {
-    cli.fail_from(e, "--re");
-  }
-  const double steps_per_t = D / U;  // finest steps per D/U
+  const int nx = 22 * o.cells_per_diameter, ny = 41 * o.cells_per_diameter / 10;
+  s.grid.rects = {LevelRect{0, 0, nx, ny}};
+  s.grid.edge_x = Edge::open;
+  s.grid.edge_y = Edge::wall;
+  s.far.edges = {boundary::FarEdge::velocity, boundary::FarEdge::pressure, boundary::FarEdge::none,
+                 boundary::FarEdge::none};
+  const double H = ny, umax = 1.5 * U;
+  // Parabolic inflow between the walls at y = 0 and H (cell coordinate s: centre s + 1/2).
+  s.far.profile = [H, umax](boundary::Side, double sy) {
+    const double y = std::clamp(sy + 0.5, 0.0, H);
+    return geometry::Vec2{4 * umax * y * (H - y) / (H * H), 0.0};
+  };
+  // Outflow sponge over the last 2 D, relaxing to the developed profile the flow has
+  // there: it absorbs the channel's quarter-wave acoustic mode (velocity inlet, pressure
+  // outlet; period 4 L / c_s), which otherwise rings for hundreds of D/U.
+  s.far.sponge_width = {0, 2 * o.cells_per_diameter, 0, 0};
+  s.far.sponge_velocity = [H, umax](double, double y) {
+    const double yy = y + 0.5;
+    return geometry::Vec2{4 * umax * yy * (H - yy) / (H * H), 0.0};
+  };
+  return {2 * D, 2 * D};
+}
 
-  bodyflow::Setup s;
-  s.grid.tau_finest = tau;
-  s.grid.collision = kind;
-  s.refill = *refill;
-  s.impulse_spreading_steps = 1 / U;
-  double cx, cy;
-  const double u_inf = channel ? 0 : o.freestream * U;
-  if (channel) {
-    const int nx = 22 * o.cells_per_diameter, ny = 41 * o.cells_per_diameter / 10;
-    s.grid.rects = {LevelRect{0, 0, nx, ny}};
-    s.grid.edge_x = Edge::open;
-    s.grid.edge_y = Edge::wall;
-    s.far.edges = {boundary::FarEdge::velocity, boundary::FarEdge::pressure, boundary::FarEdge::none,
-                   boundary::FarEdge::none};
-    const double H = ny, umax = 1.5 * U;
-    // Parabolic inflow between the walls at y = 0 and H (cell coordinate s: centre s + 1/2).
-    s.far.profile = [H, umax](boundary::Side, double sy) {
-      const double y = std::clamp(sy + 0.5, 0.0, H);
-      return geometry::Vec2{4 * umax * y * (H - y) / (H * H), 0.0};
-    };
-    // Outflow sponge over the last 2 D, relaxing to the developed profile the flow has
-    // there: it absorbs the channel's quarter-wave acoustic mode (velocity inlet, pressure
-    // outlet; period 4 L / c_s), which otherwise rings for hundreds of D/U.
-    s.far.sponge_width = {0, 2 * o.cells_per_diameter, 0, 0};
-    s.far.sponge_velocity = [H, umax](double, double y) {
-      const double yy = y + 0.5;
-      return geometry::Vec2{4 * umax * yy * (H - yy) / (H * H), 0.0};
-    };
-    cx = 2 * D;
-    cy = 2 * D;
-  } else {
-    NestedLayout L;
-    L.domain_x = o.domain_x;
-    L.domain_y = o.domain_y;
-    L.center_x = o.center_x;
-    L.center_y = 0.5 * o.domain_y;
-    L.finest_half_x = L.finest_half_y = o.refined_half + (o.motion == "oscillating" ? o.amplitude : 0);
-    L.margin = 1;
-    L.levels = o.levels;
-    L.cells_per_unit = o.cells_per_diameter;
-    try {
-      s.grid.rects = nested_rects(L);
-    } catch (const std::invalid_argument& e) {
-      cli.fail("--levels", e.what());
-    }
-    s.grid.edge_x = s.grid.edge_y = Edge::open;
-    s.far.ux = u_inf;
-    const int coarse = 1 << (o.levels - 1);
-    const int sponge = o.sponge_cells > 0 ? o.sponge_cells : std::max(4, static_cast<int>(2 * D / coarse));
-    s.far.sponge_width = {0, sponge, sponge, sponge};
-    {
-      const LevelRect& outer = s.grid.rects.back();
-      if (!(sponge < outer.nx && 2 * sponge < outer.ny))
-        cli.fail(o.sponge_cells > 0 ? "--sponge-cells" : "--domain-y", "the sponges leave no room for the flow");
-    }
-    cx = o.center_x * D;
-    cy = 0.5 * o.domain_y * D;
-    const LevelRect& top = s.grid.rects.back();
-    auto clear = [&](double amplitude) {
-      const double reach = (0.5 + amplitude) * D + 2.0 * coarse;
-      return cx - reach >= 0 && cy - reach >= sponge * coarse && cx + reach <= (top.nx - sponge) * coarse &&
-             cy + reach <= (top.ny - sponge) * coarse;
-    };
-    if (!clear(0)) cli.fail("--center-x", "the cylinder does not fit the domain clear of the sponges");
-    if (o.motion == "oscillating" && !clear(o.amplitude))
-      cli.fail("--amplitude", "the oscillation takes the cylinder out of the domain or into a sponge");
+// The unconfined cylinder: nested levels round it, far-field velocity u_inf, pressure
+// outflow, sponges on the outflow, top and bottom; its centre (finest cells). Exits 2
+// naming the flag when the levels, the sponges or the cylinder do not fit.
+geometry::Vec2 unconfined_layout(const Options& o, const cli::Parser& cli, bodyflow::Setup& s, double u_inf) {
+  const double D = o.cells_per_diameter;
+  NestedLayout L;
+  L.domain_x = o.domain_x;
+  L.domain_y = o.domain_y;
+  L.center_x = o.center_x;
+  L.center_y = 0.5 * o.domain_y;
+  L.finest_half_x = L.finest_half_y = o.refined_half + (o.motion == "oscillating" ? o.amplitude : 0);
+  L.margin = 1;
+  L.levels = o.levels;
+  L.cells_per_unit = o.cells_per_diameter;
+  try {
+    s.grid.rects = nested_rects(L);
+  } catch (const std::invalid_argument& e) {
+    cli.fail("--levels", e.what());
   }
-  s.far.rho = 1;
-  geometry::Pose pose;
-  pose.pivot = {cx, cy};
-  pose.pivot_xi = 0;
-  pose.chord = D;
-  s.body.set_pose(pose);
+  s.grid.edge_x = s.grid.edge_y = Edge::open;
+  s.far.ux = u_inf;
+  const int coarse = 1 << (o.levels - 1);
+  const int sponge = o.sponge_cells > 0 ? o.sponge_cells : std::max(4, static_cast<int>(2 * D / coarse));
+  s.far.sponge_width = {0, sponge, sponge, sponge};
+  {
+    const LevelRect& outer = s.grid.rects.back();
+    if (!(sponge < outer.nx && 2 * sponge < outer.ny))
+      cli.fail(o.sponge_cells > 0 ? "--sponge-cells" : "--domain-y", "the sponges leave no room for the flow");
+  }
+  const double cx = o.center_x * D;
+  const double cy = 0.5 * o.domain_y * D;
+  const LevelRect& top = s.grid.rects.back();
+  auto clear = [&](double amplitude) {
+    const double reach = (0.5 + amplitude) * D + 2.0 * coarse;
+    return cx - reach >= 0 && cy - reach >= sponge * coarse && cx + reach <= (top.nx - sponge) * coarse &&
+           cy + reach <= (top.ny - sponge) * coarse;
+  };
+  if (!clear(0)) cli.fail("--center-x", "the cylinder does not fit the domain clear of the sponges");
+  if (o.motion == "oscillating" && !clear(o.amplitude))
+    cli.fail("--amplitude", "the oscillation takes the cylinder out of the domain or into a sponge");
+  return {cx, cy};
+}
+
+// The body's motion from its pose at rest for --motion (s.motion, the poses it sweeps and
+// the wall fading); exits 2 naming the flag when it takes the cylinder out of the finest
+// level.
+void add_motion(const Options& o, const cli::Parser& cli, bodyflow::Setup& s, const geometry::Pose& pose,
+                double steps_per_t) {
+  const double D = o.cells_per_diameter, U = o.u_lattice;
   if (o.motion == "rotating") {
     const double rate = -2 * o.rotation_rate * U / D;  // alpha_dot = -Omega_z
     s.motion = [pose, rate](double t) {
@@ -429,9 +476,57 @@ int main(int argc, char** argv) {
     }
     s.wall_fade = bodyflow::kMovingWallFade;
   }
-  const double dp_front = cx - 0.5 * D, dp_back = cx + 0.5 * D;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  o.out = "cylinder.h5";
+  cli::Parser cli("cylinder",
+                  "Flow past a circular cylinder, fixed, rotating or oscillating in-line: the Schäfer-Turek\n"
+                  "channel benchmark or an unconfined cylinder. Writes /timeseries (t, cd, cl, and dp in\n"
+                  "the channel; cp_upstream and recirculation_length unconfined) and cm (moment about the\n"
+                  "centre over q D^2, counter-clockwise) to HDF5.\n"
+                  "Lengths in D, velocities in U, time in D/U, Re = U D / nu, with\n"
+                  "U the mean inflow velocity in the channel and the free stream when unconfined. Also the\n"
+                  "surface-integrated cd, cl (pressure + friction) and the last surface distributions\n"
+                  "(/surface/000000: angle s from the rear, counter-clockwise; cp, cf, omega_w, dpds).");
+  add_flags(cli, o);
+  cli.parse(argc, argv);
+
+  const bool channel = o.setup == "channel";
+  CollisionKind kind;
+  boundary::Refill refill;
+  check_flags(cli, o, kind, refill);
+  o.check_run_flags(cli, o.t_end);
+
+  const double D = o.cells_per_diameter, U = o.u_lattice;
+  double tau = 0;
+  try {
+    tau = bodyflow::finest_tau(U * D / o.re, kind);
+  } catch (const std::invalid_argument& e) {
+    cli.fail_from(e, "--re");
+  }
+  const double steps_per_t = D / U;  // finest steps per D/U
+
+  bodyflow::Setup s;
+  s.grid.tau_finest = tau;
+  s.grid.collision = kind;
+  s.refill = refill;
+  s.impulse_spreading_steps = 1 / U;
+  const double u_inf = channel ? 0 : o.freestream * U;
+  const geometry::Vec2 centre = channel ? channel_layout(o, s) : unconfined_layout(o, cli, s, u_inf);
+  const double cx = centre[0], cy = centre[1];
+  s.far.rho = 1;
+  geometry::Pose pose;
+  pose.pivot = {cx, cy};
+  pose.pivot_xi = 0;
+  pose.chord = D;
+  s.body.set_pose(pose);
+  add_motion(o, cli, s, pose, steps_per_t);
+  const Probes probes{cx - 0.5 * D, cx + 0.5 * D, cy};
   return run::guarded("cylinder", [&] {
-    return o.real == "float" ? run<float>(o, cli, s, steps_per_t, dp_front, dp_back, cy)
-                             : run<double>(o, cli, s, steps_per_t, dp_front, dp_back, cy);
+    return o.real == "float" ? run<float>(o, cli, s, steps_per_t, probes) : run<double>(o, cli, s, steps_per_t, probes);
   });
 }

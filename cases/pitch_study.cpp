@@ -10,7 +10,9 @@
 #include <vector>
 
 
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
+#include "cases/driver/body_output.hpp"
 #include "cases/driver/checkpoint.hpp"
 #include "cases/driver/cli.hpp"
 #include "cases/driver/run_support.hpp"
@@ -61,15 +63,83 @@ bool parse_list(const std::string& text, std::vector<double>& values) {
   return true;
 }
 
+// The body follows the controller's plan; the walls of a finest step are those at its
+// half step (body_flow.hpp), between the controller's steps. settle_steps: the finest
+// steps of settling before t = 0.
+bodyflow::Setup with_controlled_motion(bodyflow::Setup setup, control::Controller& controller, double steps_per_t,
+                                       double settle_steps) {
+  const geometry::Pose rest = setup.body.pose();
+  setup.motion = [&controller, rest, steps_per_t, settle_steps](double steps) {
+    const control::PitchState c = controller.command((steps - settle_steps) / steps_per_t);
+    geometry::Pose p = rest;
+    p.alpha = c.alpha;
+    p.alpha_dot = c.alpha_dot / steps_per_t;  // rad per finest step
+    return p;
+  };
+  return setup;
+}
+
+constexpr double deg = 180 / 3.14159265358979323846;
+
+// /events: the first firing of the controller, and every firing as arrays.
+void write_events(io::H5File& file, const control::Controller& controller) {
+  const control::ControlEvent e = controller.first_event();
+  file.set_attribute("/events", "t_trigger", e.t_trigger);
+  file.set_attribute("/events", "alpha_trigger", e.alpha_trigger * deg);
+  file.set_attribute("/events", "t_end_control", e.t_end_control);
+  file.set_attribute("/events", "count", static_cast<std::int64_t>(controller.events().size()));
+  // Every firing (Case B re-arms): the same three per event, and the angle each blends to.
+  // Without events the arrays are removed: a run file resumed from a checkpoint before
+  // its first trigger must not keep the arrays of the run that was cut short.
+  if (controller.events().empty()) {
+    for (const char* name : {"t_trigger_all", "alpha_trigger_all", "t_end_control_all", "alpha_target_all"})
+      file.remove_attribute("/events", name);
+  } else {
+    std::vector<double> tt, at, te, target;
+    for (const control::ControlEvent& ev : controller.events()) {
+      tt.push_back(ev.t_trigger);
+      at.push_back(ev.alpha_trigger * deg);
+      te.push_back(ev.t_end_control);
+      target.push_back(controller.target_of(ev) * deg);
+    }
+    file.set_attribute("/events", "t_trigger_all", tt);
+    file.set_attribute("/events", "alpha_trigger_all", at);
+    file.set_attribute("/events", "t_end_control_all", te);
+    file.set_attribute("/events", "alpha_target_all", target);
+  }
+}
+
+// One run of the study: its layout, the flow, the controller and the run file, and the
+// time loop's own state, which with the flow, the controller and the snapshot list is what
+// a checkpoint holds. Loop steps k = -settle + 1 ... 0 settle the flow at alpha0, k = 1
+// ... total are the run (t = k per / steps_per_t); k0 is the last step done.
 template <typename T>
-int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const bodyflow::AirfoilSpec& spec,
-        control::Controller& controller, const char* program, const std::vector<double>& snap_alphas,
-        const std::vector<double>& snap_times) {
+struct StudyRun {
+  StudyRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, const bodyflow::AirfoilSpec& spec,
+           control::Controller& controller, const char* program, const std::vector<double>& snap_alphas,
+           const std::vector<double>& snap_times)
+      : o(o), cli(cli), spec(spec), controller(controller), program(program), snap_alphas(snap_alphas),
+        snap_times(snap_times), rest(setup.body.pose()),
+        flow(bodyflow::make_flow<T>(cli, with_controlled_motion(setup, controller, steps_per_t, settle_steps), "--domain",
+                                    "--cells-per-chord")),
+        checkpoints(o.checkpoint, program, config, steps_per_t / per),
+        surface(boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points)),
+        snapshots(o.out, N, U, rest.pivot) {
+    if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
+        !why.empty())
+      cli.fail(spec.nose_levels > 0 ? "--nose-xi" : "--cells-per-chord", why);
+  }
+
+  const Options& o;
+  const cli::Parser& cli;
+  const bodyflow::AirfoilSpec& spec;
+  control::Controller& controller;
+  const char* program;
+  const std::vector<double>& snap_alphas;
+  const std::vector<double>& snap_times;
   const double N = bodyflow::finest_cells_per_chord(spec), U = bodyflow::lattice_velocity(spec), steps_per_t = N / U;
   const double q = 0.5 * U * U * N;
-  // The body follows the controller's plan; the walls of a finest step are those at its
-  // half step (body_flow.hpp), between the controller's steps.
-  const geometry::Pose rest = setup.body.pose();
+  const geometry::Pose rest;
   // The run starts from uniform flow; --t-settle c/U at rest at alpha0 come first, so that
   // t = 0 (the start of the motion) finds the flow about the static airfoil, as the paper's
   // runs start from the static solution, not from the impulsive start's transient.
@@ -78,33 +148,40 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
   const int per = 1 << (bodyflow::total_levels(spec) - 1);
   const long settle = static_cast<long>(std::ceil(o.t_settle * steps_per_t / per));
   const double settle_steps = double(settle) * per;
-  setup.motion = [&controller, rest, steps_per_t, settle_steps](double steps) {
-    const control::PitchState c = controller.command((steps - settle_steps) / steps_per_t);
-    geometry::Pose p = rest;
-    p.alpha = c.alpha;
-    p.alpha_dot = c.alpha_dot / steps_per_t;  // rad per finest step
-    return p;
-  };
-  auto flow = bodyflow::make_flow<T>(cli, setup, "--domain", "--cells-per-chord");
+  std::unique_ptr<bodyflow::BodyFlow<T>> flow;
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, program, config, steps_per_t / per);
-  // The time loop's own state, with the flow, the controller and the snapshot list what
-  // a checkpoint holds. Loop steps k = -settle + 1 ... 0 settle the flow at alpha0, k = 1
-  // ... total are the run (t = k per / steps_per_t); k0 is the last step done.
+  run::Checkpointer checkpoints;
   long k0 = -settle;
   double lesp_f = 0, bef_f = 0, t_last = 0;
   std::uint64_t samples = 0;
-  std::vector<char> alpha_taken(snap_alphas.size(), 0), time_taken(snap_times.size(), 0);
-  const boundary::Surface surface =
-      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
-      !why.empty())
-    cli.fail(spec.nose_levels > 0 ? "--nose-xi" : "--cells-per-chord", why);
-  bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, rest.pivot);
-  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+  std::vector<char> alpha_taken = std::vector<char>(snap_alphas.size(), 0);
+  std::vector<char> time_taken = std::vector<char>(snap_times.size(), 0);
+  const boundary::Surface surface;
+  bodyflow::SnapshotWriter<T> snapshots;
+  std::unique_ptr<io::H5File> file;
+  const double t_warm = controller.params().tracking.t_warm;
+
+  // The run file, created or (restarting) continued, with its root attributes and /events.
+  void open_outputs() {
+    file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) { return load(in); },
+                         " (Case A/B size the finest level for the angles up to --t-end: restart with the original --t-end)");
+    if (o.checkpoint.restarting()) snapshots.write_sidecar();
+    run::write_parameters(*file, cli, program);
+    file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
+    file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
+    file->set_attribute("/", "cells_per_chord_used", static_cast<std::int64_t>(spec.cells_per_chord));
+    file->set_attribute("/", "levels_used", static_cast<std::int64_t>(spec.levels));
+    file->set_attribute("/", "nose_levels_used", static_cast<std::int64_t>(spec.nose_levels));
+    file->set_attribute("/", "finest_cells_per_chord", static_cast<std::int64_t>(N));
+    file->set_attribute("/", "domain_used", spec.domain);
+    file->set_attribute("/", "sample_interval_used", sample * per / steps_per_t);
+    file->create_group("/events");
+  }
+
+  run::Resumed load(io::StateReader& in) {
     in.section("pitch study");
     flow->load_state(in);
     controller.load_state(in);
@@ -117,46 +194,8 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     in.get_exact(time_taken, time_taken.size(), "the --snapshot-times marks");
     snapshots.load_state(in);
     return run::Resumed{k0, samples, snapshots.count()};
-  }, " (Case A/B size the finest level for the angles up to --t-end: restart with the original --t-end)");
-  if (o.checkpoint.restarting()) snapshots.write_sidecar();
-  run::write_parameters(*file, cli, program);
-  file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
-  file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
-  file->set_attribute("/", "cells_per_chord_used", static_cast<std::int64_t>(spec.cells_per_chord));
-  file->set_attribute("/", "levels_used", static_cast<std::int64_t>(spec.levels));
-  file->set_attribute("/", "nose_levels_used", static_cast<std::int64_t>(spec.nose_levels));
-  file->set_attribute("/", "finest_cells_per_chord", static_cast<std::int64_t>(N));
-  file->set_attribute("/", "domain_used", spec.domain);
-  file->set_attribute("/", "sample_interval_used", sample * per / steps_per_t);
-  file->create_group("/events");
-  const double deg = 180 / 3.14159265358979323846;
-  auto write_events = [&] {
-    const control::ControlEvent e = controller.first_event();
-    file->set_attribute("/events", "t_trigger", e.t_trigger);
-    file->set_attribute("/events", "alpha_trigger", e.alpha_trigger * deg);
-    file->set_attribute("/events", "t_end_control", e.t_end_control);
-    file->set_attribute("/events", "count", static_cast<std::int64_t>(controller.events().size()));
-    // Every firing (Case B re-arms): the same three per event, and the angle each blends to.
-    // Without events the arrays are removed: a run file resumed from a checkpoint before
-    // its first trigger must not keep the arrays of the run that was cut short.
-    if (controller.events().empty()) {
-      for (const char* name : {"t_trigger_all", "alpha_trigger_all", "t_end_control_all", "alpha_target_all"})
-        file->remove_attribute("/events", name);
-    } else {
-      std::vector<double> tt, at, te, target;
-      for (const control::ControlEvent& ev : controller.events()) {
-        tt.push_back(ev.t_trigger);
-        at.push_back(ev.alpha_trigger * deg);
-        te.push_back(ev.t_end_control);
-        target.push_back(controller.target_of(ev) * deg);
-      }
-      file->set_attribute("/events", "t_trigger_all", tt);
-      file->set_attribute("/events", "alpha_trigger_all", at);
-      file->set_attribute("/events", "t_end_control_all", te);
-      file->set_attribute("/events", "alpha_target_all", target);
-    }
-  };
-  auto save = [&](io::StateWriter& w, long k) {
+  }
+  void save(io::StateWriter& w, long k) const {
     w.section("pitch study");
     flow->save_state(w);
     controller.save_state(w);
@@ -168,82 +207,37 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
     w.put(alpha_taken);
     w.put(time_taken);
     snapshots.save_state(w);
-  };
-  auto checkpoint_after = [&](long k, double t) {
+  }
+  int checkpoint_after(long k, double t) {
     return checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); });
-  };
+  }
 
-  run::catch_stop_signals();
-  if (!o.quiet && k0 < 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, -k0 * per / steps_per_t);
-  const double t_warm = controller.params().tracking.t_warm;
-  write_events();
-  run::Progress progress((total + settle) * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, (k0 + settle) * per);
-  for (long k = k0 + 1; k <= total; ++k) {
-    flow->advance();
-    const double t = k * per / steps_per_t;
-    if (k <= 0) {
-      // Settling: nothing sampled; its loads are not the run's.
-      if (k == 0) flow->take_interval();
-      progress.update((k + settle) * per, t, o.t_end, "settling at alpha0");
-      if (const int code = checkpoint_after(k, t); code >= 0) return code;
-      continue;
-    }
-    // The sensors and the controller, every coarsest step (what a controller sampling at
-    // that rate would see).
-    const bodyflow::SensorReading r = bodyflow::read_sensors(*flow, surface, o.sensors, U, N, o.re);
-    const boundary::SurfaceValues& sv = r.values;
-    const double lesp = r.lesp, bef = r.bef;
-    // The trackers see the sensors through a causal first-order filter: the raw signals
-    // jump by 5-30% between coarse steps as cells change between solid and fluid
-    // (tests/test_airfoil_stability.cpp), which a 5% threshold would take for stall.
-    const double a = o.sensor_filter > 0 ? std::min(1.0, (t - t_last) / o.sensor_filter) : 1.0;
-    lesp_f = k == 1 ? lesp : lesp_f + a * (lesp - lesp_f);
-    bef_f = k == 1 ? bef : bef_f + a * (bef - bef_f);
-    t_last = t;
-    const std::size_t fired = controller.events().size();
-    const control::PitchState cmd = controller.step(t, lesp_f, bef_f);
-    if (controller.events().size() != fired) {
-      write_events();
-      if (!o.quiet)
-        std::fprintf(stderr, "%s: control fires at t = %.4f, alpha = %.3f deg (%s)\n", program, t, cmd.alpha * deg,
-                     o.control.c_str());
-    }
-    if (k % sample == 0 || k == total) {
-      const auto L = flow->take_interval().load;
-      const double cd = L.fx / q, cl = L.fy / q, cm = -L.mz / (q * N);
-      file->append("/timeseries/t", t);
-      file->append("/timeseries/alpha", cmd.alpha * deg);
-      file->append("/timeseries/alpha_dot", cmd.alpha_dot);
-      file->append("/timeseries/alpha_ddot", cmd.alpha_ddot);
-      file->append("/timeseries/cl", cl);
-      file->append("/timeseries/cd", cd);
-      file->append("/timeseries/cm", cm);
-      file->append("/timeseries/lesp", lesp);
-      file->append("/timeseries/bef", bef);
-      file->append("/timeseries/bef_exact", r.bef_exact);
-      file->append("/timeseries/lesp_filtered", lesp_f);
-      file->append("/timeseries/bef_filtered", bef_f);
-      // Before the warm-up the trackers hold a placeholder reference: no sigma to report.
-      file->append("/timeseries/sigma_lesp", t < t_warm ? NAN : controller.sigma_lesp());
-      file->append("/timeseries/sigma_bef", t < t_warm ? NAN : controller.sigma_bef());
-      file->append("/timeseries/control_state", static_cast<double>(controller.state()));
-      ++samples;
-      // The divergence check (every level's cells every kCellCheckSamples output samples)
-      // and the loads' and sensors' own NaN at every one.
-      if (bodyflow::report_divergence(*file, program, *flow, t, N, "c", U, std::isfinite(cd + cl + cm + lesp + bef),
-                                      samples % bodyflow::kCellCheckSamples == 0)) {
-        snapshots.write(*file, *flow, surface, sv, t);
-        return 3;
-      }
-      char note[128];
-      std::snprintf(note, sizeof note, "alpha %.2f deg | cl %.3f | LESP %.4f | BEF %+.1f | %s", cmd.alpha * deg, cl,
-                    lesp, bef, std::string(control::name(controller.state())).c_str());
-      progress.update((k + settle) * per, t, o.t_end, note);
-      file->flush();
-    }
-    // Snapshots: at the interval, when alpha first passes each listed angle (rising), at
-    // each listed time, at every trigger instant, and at the end.
-    bool take = (snap && k % snap == 0) || k == total || controller.events().size() != fired;
+  // The time series at output sample t: the commanded motion, the loads, the sensors and
+  // the controller's state.
+  void append_sample(double t, const control::PitchState& cmd, double cl, double cd, double cm,
+                     const bodyflow::SensorReading& r) {
+    file->append("/timeseries/t", t);
+    file->append("/timeseries/alpha", cmd.alpha * deg);
+    file->append("/timeseries/alpha_dot", cmd.alpha_dot);
+    file->append("/timeseries/alpha_ddot", cmd.alpha_ddot);
+    file->append("/timeseries/cl", cl);
+    file->append("/timeseries/cd", cd);
+    file->append("/timeseries/cm", cm);
+    file->append("/timeseries/lesp", r.lesp);
+    file->append("/timeseries/bef", r.bef);
+    file->append("/timeseries/bef_exact", r.bef_exact);
+    file->append("/timeseries/lesp_filtered", lesp_f);
+    file->append("/timeseries/bef_filtered", bef_f);
+    // Before the warm-up the trackers hold a placeholder reference: no sigma to report.
+    file->append("/timeseries/sigma_lesp", t < t_warm ? NAN : controller.sigma_lesp());
+    file->append("/timeseries/sigma_bef", t < t_warm ? NAN : controller.sigma_bef());
+    file->append("/timeseries/control_state", static_cast<double>(controller.state()));
+  }
+
+  // Snapshots: at the interval, when alpha first passes each listed angle (rising), at
+  // each listed time, at every trigger instant (fired), and at the end.
+  bool snapshot_due(long k, double t, const control::PitchState& cmd, bool fired) {
+    bool take = (snap && k % snap == 0) || k == total || fired;
     for (std::size_t j = 0; j < snap_alphas.size(); ++j)
       if (!alpha_taken[j] && cmd.alpha * deg >= snap_alphas[j]) {
         alpha_taken[j] = 1;
@@ -254,24 +248,82 @@ int run(const Options& o, const cli::Parser& cli, bodyflow::Setup setup, const b
         time_taken[j] = 1;
         take = true;
       }
-    if (take) snapshots.write(*file, *flow, surface, sv, t);
-    if (const int code = checkpoint_after(k, t); code >= 0) return code;
+    return take;
   }
-  progress.finish(o.t_end);
-  file->flush();
-  return 0;
+
+  // The sensors and the controller, every coarsest step (what a controller sampling at
+  // that rate would see), the output samples, snapshots and checkpoints; the exit code.
+  int step_loop() {
+    run::catch_stop_signals();
+    if (!o.quiet && k0 < 0) std::fprintf(stderr, "%s: settling %.3g c/U at alpha0\n", program, -k0 * per / steps_per_t);
+    write_events(*file, controller);
+    run::Progress progress((total + settle) * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, (k0 + settle) * per);
+    for (long k = k0 + 1; k <= total; ++k) {
+      flow->advance();
+      const double t = k * per / steps_per_t;
+      if (k <= 0) {
+        // Settling: nothing sampled; its loads are not the run's.
+        if (k == 0) flow->take_interval();
+        progress.update((k + settle) * per, t, o.t_end, "settling at alpha0");
+        if (const int code = checkpoint_after(k, t); code >= 0) return code;
+        continue;
+      }
+      const bodyflow::SensorReading r = bodyflow::read_sensors(*flow, surface, o.sensors, U, N, o.re);
+      const boundary::SurfaceValues& sv = r.values;
+      const double lesp = r.lesp, bef = r.bef;
+      // The trackers see the sensors through a causal first-order filter: the raw signals
+      // jump by 5-30% between coarse steps as cells change between solid and fluid
+      // (tests/test_airfoil_stability.cpp), which a 5% threshold would take for stall.
+      const double a = o.sensor_filter > 0 ? std::min(1.0, (t - t_last) / o.sensor_filter) : 1.0;
+      lesp_f = k == 1 ? lesp : lesp_f + a * (lesp - lesp_f);
+      bef_f = k == 1 ? bef : bef_f + a * (bef - bef_f);
+      t_last = t;
+      const std::size_t fired = controller.events().size();
+      const control::PitchState cmd = controller.step(t, lesp_f, bef_f);
+      if (controller.events().size() != fired) {
+        write_events(*file, controller);
+        if (!o.quiet)
+          std::fprintf(stderr, "%s: control fires at t = %.4f, alpha = %.3f deg (%s)\n", program, t, cmd.alpha * deg,
+                       o.control.c_str());
+      }
+      if (k % sample == 0 || k == total) {
+        const auto L = flow->take_interval().load;
+        const double cd = L.fx / q, cl = L.fy / q, cm = -L.mz / (q * N);
+        append_sample(t, cmd, cl, cd, cm, r);
+        ++samples;
+        // The divergence check (every level's cells every kCellCheckSamples output samples)
+        // and the loads' and sensors' own NaN at every one.
+        if (bodyflow::report_divergence(*file, program, *flow, t, N, "c", U, std::isfinite(cd + cl + cm + lesp + bef),
+                                        samples % bodyflow::kCellCheckSamples == 0)) {
+          snapshots.write(*file, *flow, surface, sv, t);
+          return 3;
+        }
+        char note[128];
+        std::snprintf(note, sizeof note, "alpha %.2f deg | cl %.3f | LESP %.4f | BEF %+.1f | %s", cmd.alpha * deg, cl,
+                      lesp, bef, std::string(control::name(controller.state())).c_str());
+        progress.update((k + settle) * per, t, o.t_end, note);
+        file->flush();
+      }
+      if (snapshot_due(k, t, cmd, controller.events().size() != fired)) snapshots.write(*file, *flow, surface, sv, t);
+      if (const int code = checkpoint_after(k, t); code >= 0) return code;
+    }
+    progress.finish(o.t_end);
+    file->flush();
+    return 0;
+  }
+};
+
+template <typename T>
+int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, const bodyflow::AirfoilSpec& spec,
+        control::Controller& controller, const char* program, const std::vector<double>& snap_alphas,
+        const std::vector<double>& snap_times) {
+  StudyRun<T> study(o, cli, setup, spec, controller, program, snap_alphas, snap_times);
+  study.open_outputs();
+  return study.step_loop();
 }
 
-}  // namespace
-
-int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
-  Options o;
-  o.t_end = d.t_end;
-  o.out = std::string(d.program) + ".h5";
-  control::MotionParams motion = d.motion;
-  control::ControllerParams ctl = d.controller;
-  const bool case_b = motion.kind == control::MotionKind::gaussian_sine;
-  cli::Parser cli(d.program, d.summary);
+void add_flags(cli::Parser& cli, Options& o, control::MotionParams& motion, control::ControllerParams& ctl,
+               bool case_b) {
   cli.option("control", o.control, "which criterion triggers control: none | bef | lesp");
   cli.option("preset", o.preset,
              "resolution: quick (128 cells/c on the airfoil, 5 levels, 2 nose levels: 512 at the nose) | default "
@@ -314,8 +366,11 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   cli.option("snapshot-times", o.snapshot_times, "also snapshot at these times (c/U, comma-separated)");
   o.sensors.add_flags(cli);
   o.add_run_flags(cli, "c/U");
-  cli.parse(argc, argv);
+}
 
+// The checks of the flags on their own (exit 2 naming the flag); the preset and the
+// collision operator they select.
+const Preset& check_flags(const cli::Parser& cli, const Options& o, CollisionKind& kind) {
   const Preset* preset = nullptr;
   for (const Preset& p : kPresets)
     if (o.preset == p.name) preset = &p;
@@ -329,7 +384,6 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
     cli.fail("--naca", "must be a symmetric 4-digit section 00xx, got '" + o.naca + "'");
   if (!(o.re > 0)) cli.fail("--re", "must be > 0");
   if (!(o.ma > 0 && o.ma < 0.3)) cli.fail("--ma", "must be in (0, 0.3): the lattice is weakly compressible");
-  CollisionKind kind;
   if (!parse_collision(o.collision, kind)) cli.fail("--collision", "must be kbc, rr or bgk, got '" + o.collision + "'");
   if (o.real != "float" && o.real != "double") cli.fail("--real", "must be float or double, got '" + o.real + "'");
   if (!(o.t_end > 0)) cli.fail("--t-end", "must be > 0");
@@ -340,25 +394,14 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   if (!(o.snapshot_every >= 0 && o.snapshot_every <= o.t_end)) cli.fail("--snapshot-every", "must be in [0, --t-end]");
   o.sensors.check(cli);
   o.nose.check(cli, o.sensors, true);
-  o.check_run_flags(cli, o.t_end);
-  std::vector<double> snap_alphas, snap_times;
-  if (!parse_list(o.snapshot_alphas, snap_alphas)) cli.fail("--snapshot-alphas", "must be numbers separated by commas");
-  if (!parse_list(o.snapshot_times, snap_times)) cli.fail("--snapshot-times", "must be numbers separated by commas");
-  try {
-    ctl.mode = control::parse_control_mode(o.control);
-  } catch (const std::invalid_argument& e) {
-    cli.fail_from(e, "--help");
-  }
-  if (ctl.tracking.t_warm >= o.t_end) cli.fail("--t-warm", "must be shorter than the run (--t-end)");
-  std::unique_ptr<control::PrescribedMotion> prescribed;
-  std::unique_ptr<control::Controller> controller;
-  try {
-    prescribed = std::make_unique<control::PrescribedMotion>(motion);
-    controller = std::make_unique<control::Controller>(ctl, *prescribed);
-  } catch (const std::invalid_argument& e) {
-    cli.fail_from(e, "--help");
-  }
+  return *preset;
+}
 
+// The airfoil's layout: the preset's resolution where the flags leave it, and a finest
+// level that covers every angle the run can take (exit 2 naming the flag to blame).
+bodyflow::AirfoilSpec make_spec(const cli::Parser& cli, const Options& o, const Preset* preset, CollisionKind kind,
+                                const control::PrescribedMotion& prescribed, const control::ControllerParams& ctl,
+                                bool case_b) {
   bodyflow::AirfoilSpec spec;
   spec.naca = o.naca;
   spec.re = o.re;
@@ -383,7 +426,7 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
   double rate_max = 0;
   const long angle_samples = std::clamp(static_cast<long>(std::ceil(o.t_end / 0.01)), 4000L, 1000000L);
   for (long k = 0; k <= angle_samples; ++k) {
-    const control::PitchState p = prescribed->at(o.t_end * double(k) / double(angle_samples));
+    const control::PitchState p = prescribed.at(o.t_end * double(k) / double(angle_samples));
     spec.alpha_min = std::min(spec.alpha_min, p.alpha);
     spec.alpha_max = std::max(spec.alpha_max, p.alpha);
     rate_max = std::max(rate_max, std::abs(p.alpha_dot));
@@ -404,6 +447,44 @@ int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
              "the motion pitches faster than 1.5 rad per c/U" + std::string(case_b ? " (amplitude x omega)" : ""));
   if (spec.cells_per_chord / (1 << (spec.levels - 1)) < 2)
     cli.fail("--levels", "too many for the resolution: the coarsest level would have < 2 cells per chord");
+  return spec;
+}
+
+}  // namespace
+
+int run_pitch_study(int argc, char** argv, const StudyDefaults& d) {
+  Options o;
+  o.t_end = d.t_end;
+  o.out = std::string(d.program) + ".h5";
+  control::MotionParams motion = d.motion;
+  control::ControllerParams ctl = d.controller;
+  const bool case_b = motion.kind == control::MotionKind::gaussian_sine;
+  cli::Parser cli(d.program, d.summary);
+  add_flags(cli, o, motion, ctl, case_b);
+  cli.parse(argc, argv);
+
+  CollisionKind kind;
+  const Preset& preset = check_flags(cli, o, kind);
+  o.check_run_flags(cli, o.t_end);
+  std::vector<double> snap_alphas, snap_times;
+  if (!parse_list(o.snapshot_alphas, snap_alphas)) cli.fail("--snapshot-alphas", "must be numbers separated by commas");
+  if (!parse_list(o.snapshot_times, snap_times)) cli.fail("--snapshot-times", "must be numbers separated by commas");
+  try {
+    ctl.mode = control::parse_control_mode(o.control);
+  } catch (const std::invalid_argument& e) {
+    cli.fail_from(e, "--help");
+  }
+  if (ctl.tracking.t_warm >= o.t_end) cli.fail("--t-warm", "must be shorter than the run (--t-end)");
+  std::unique_ptr<control::PrescribedMotion> prescribed;
+  std::unique_ptr<control::Controller> controller;
+  try {
+    prescribed = std::make_unique<control::PrescribedMotion>(motion);
+    controller = std::make_unique<control::Controller>(ctl, *prescribed);
+  } catch (const std::invalid_argument& e) {
+    cli.fail_from(e, "--help");
+  }
+
+  const bodyflow::AirfoilSpec spec = make_spec(cli, o, &preset, kind, *prescribed, ctl, case_b);
   bodyflow::Setup setup;
   try {
     setup = bodyflow::airfoil_setup(spec);

@@ -14,7 +14,9 @@
 #include <string>
 
 
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
+#include "cases/driver/body_output.hpp"
 #include "cases/driver/checkpoint.hpp"
 #include "cases/driver/cli.hpp"
 #include "cases/driver/run_support.hpp"

@@ -28,28 +28,29 @@ struct Options : run::RunFlags {
   std::string collision = "bgk", real = LBSTALL_DEFAULT_REAL;
 };
 
+// One run: the lattice, the run file and the time loop's own state, which with the lattice
+// is what a checkpoint holds.
 template <typename T>
-int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau) {
-  taylor_green::Setup s{o.n, o.ma * std::sqrt(d2q9::cs2), tau};
+struct TaylorGreenRun {
+  TaylorGreenRun(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau)
+      : o(o), cli(cli), tau(tau), block(allocate()), relax{kind, 1 / tau},
+        checkpoints(o.checkpoint, "taylor_green", config, steps_per_t) {}
+
+  const Options& o;
+  const cli::Parser& cli;
+  const double tau;
+  const taylor_green::Setup s{o.n, o.ma * std::sqrt(d2q9::cs2), tau};
   const double steps_per_t = o.n / s.u0;  // lattice steps per L/U
   const long total = std::lround(o.t_end * steps_per_t);
   const long sample = std::clamp(std::lround(std::min(o.sample_every * steps_per_t, 1e15)), 1L, total);
   // Snapshots evenly spaced over the run, the last one at t_end, at most one per step.
   const long snap_count =
       o.snapshot_every > 0 ? std::clamp(std::lround(std::min(o.t_end / o.snapshot_every, 1e15)), 1L, total) : 1;
-  auto snap_step = [&](long k) { return std::lround(double(k) * total / snap_count); };
+  long snap_step(long k) const { return std::lround(double(k) * total / snap_count); }
 
-  // The lattice first: a size the machine cannot hold is a flag error, not a crash after
-  // the output file exists.
-  run::require_memory(cli, "--n", 2 * population_bytes({LevelRect{0, 0, o.n, o.n}}, sizeof(T)));
   std::unique_ptr<Block<T>> block;
-  try {
-    block = std::make_unique<Block<T>>(o.n, o.n);
-  } catch (const std::bad_alloc&) {
-    cli.fail("--n", "a " + std::to_string(o.n) + "^2 lattice does not fit in memory");
-  }
   Block<T>& b = *block;
-  const Relaxation relax{kind, 1 / tau};
+  const Relaxation relax;
   const io::Scales scales{double(o.n), s.u0, 0, 0};
   std::vector<io::XdmfGrid> grids;
   int snapshots = 0;
@@ -58,9 +59,21 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
   taylor_green::Errors last{};
   const std::string xmf = std::filesystem::path(o.out).replace_extension(".xmf").string();
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, "taylor_green", config, steps_per_t);
-  // What a checkpoint holds: the lattice, the loop's position, what the run file holds.
-  auto save = [&](io::StateWriter& w, long step) {
+  run::Checkpointer checkpoints;
+  std::unique_ptr<io::H5File> file;
+
+  // The lattice first: a size the machine cannot hold is a flag error, not a crash after
+  // the output file exists.
+  std::unique_ptr<Block<T>> allocate() const {
+    run::require_memory(cli, "--n", 2 * population_bytes({LevelRect{0, 0, o.n, o.n}}, sizeof(T)));
+    try {
+      return std::make_unique<Block<T>>(o.n, o.n);
+    } catch (const std::bad_alloc&) {
+      cli.fail("--n", "a " + std::to_string(o.n) + "^2 lattice does not fit in memory");
+    }
+  }
+
+  void save(io::StateWriter& w, long step) const {
     w.section("taylor_green");
     b.save_state(w);
     w.put(std::int64_t(step));
@@ -69,8 +82,8 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     w.put(samples);
     w.put(last);
     io::save_xdmf_grids(w, grids);
-  };
-  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+  }
+  run::Resumed load(io::StateReader& in) {
     in.section("taylor_green");
     b.load_state(in);
     first = static_cast<long>(in.get<std::int64_t>()) + 1;
@@ -80,15 +93,28 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     in.get(last);
     grids = io::load_xdmf_grids(in);
     return run::Resumed{first - 1, samples, snapshots};
-  });
-  run::write_parameters(*file, cli, "taylor_green");
-  file->set_attribute("/", "tau_lattice", tau);
-  file->set_attribute("/", "nu_lattice", s.nu());
-  file->set_attribute("/", "u_lattice", s.u0);
-  file->set_attribute("/", "re_effective", s.u0 * o.n / s.nu());
-  file->set_attribute("/", "steps", static_cast<std::int64_t>(total));
+  }
 
-  auto write_sample = [&](long step) {
+  // The run file, created or (restarting) continued, with its root attributes; a new run
+  // starts from the analytic field, with its first sample and snapshot.
+  void open_outputs() {
+    file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) { return load(in); });
+    run::write_parameters(*file, cli, "taylor_green");
+    file->set_attribute("/", "tau_lattice", tau);
+    file->set_attribute("/", "nu_lattice", s.nu());
+    file->set_attribute("/", "u_lattice", s.u0);
+    file->set_attribute("/", "re_effective", s.u0 * o.n / s.nu());
+    file->set_attribute("/", "steps", static_cast<std::int64_t>(total));
+    if (first == 1) {
+      taylor_green::initialise(b, s);
+      write_sample(0);
+      write_snap(0);
+    } else {
+      io::write_xdmf(xmf, o.out, grids);
+    }
+  }
+
+  taylor_green::Errors write_sample(long step) {
     const double t = step / steps_per_t;
     const Fields f = fields(b);
     const auto e = taylor_green::errors(s, f, step);
@@ -99,57 +125,67 @@ int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau
     file->append("/timeseries/l2_error", e.l2_velocity);
     ++samples;
     return e;
-  };
-  auto write_snap = [&](long step) {
+  }
+  void write_snap(long step) {
     grids.push_back(io::write_snapshot(*file, io::snapshot_group(snapshots++), b, step / steps_per_t, scales));
     io::write_xdmf(xmf, o.out, grids);
     file->flush();
-  };
+  }
 
-  if (first == 1) {
-    taylor_green::initialise(b, s);
-    write_sample(0);
-    write_snap(0);
-  } else {
-    io::write_xdmf(xmf, o.out, grids);
+  // The divergence check after `step`: if a cell is unstable, says so, records it and
+  // writes a last snapshot; true then.
+  bool diverged(long step) {
+    const Instability bad = find_instability_where(b, StabilityLimits{}, [](int, int) { return false; });
+    if (!bad.found) return false;
+    std::fprintf(stderr, "taylor_green: diverged at t = %.6g (step %ld): %s at cell (%d, %d), rho %.4g, |u| %.4g; file kept, with a last snapshot\n",
+                 step / steps_per_t, step, bad.what, bad.x, bad.y, bad.rho, bad.speed);
+    file->set_attribute("/", "diverged_at", step / steps_per_t);
+    write_snap(step);
+    return true;
   }
-  run::catch_stop_signals();
-  run::Progress progress(total, double(o.n) * o.n, o.quiet, 2.0, first - 1);
-  // The divergence check reads every cell once; every 64 steps it costs ~1.5% of a run.
-  constexpr long kCheckEvery = 64;
-  for (long step = first; step <= total; ++step) {
-    lbstall::step(b, relax);
-    if (step % kCheckEvery == 0 || step == total) {
-      const Instability bad = find_instability_where(b, StabilityLimits{}, [](int, int) { return false; });
-      if (bad.found) {
-        std::fprintf(stderr, "taylor_green: diverged at t = %.6g (step %ld): %s at cell (%d, %d), rho %.4g, |u| %.4g; file kept, with a last snapshot\n",
-                     step / steps_per_t, step, bad.what, bad.x, bad.y, bad.rho, bad.speed);
-        file->set_attribute("/", "diverged_at", step / steps_per_t);
-        write_snap(step);
-        return 3;
+
+  // The steps, samples, snapshots and checkpoints; the exit code.
+  int step_loop() {
+    run::catch_stop_signals();
+    run::Progress progress(total, double(o.n) * o.n, o.quiet, 2.0, first - 1);
+    // The divergence check reads every cell once; every 64 steps it costs ~1.5% of a run.
+    constexpr long kCheckEvery = 64;
+    for (long step = first; step <= total; ++step) {
+      lbstall::step(b, relax);
+      if ((step % kCheckEvery == 0 || step == total) && diverged(step)) return 3;
+      if (step % sample == 0 || step == total) {
+        last = write_sample(step);
+        file->flush();
       }
+      if (step == snap_step(next_snap)) {
+        write_snap(step);
+        ++next_snap;
+      }
+      char note[64];
+      std::snprintf(note, sizeof note, "L2 error %.3e", last.l2_velocity);
+      progress.update(step, step / steps_per_t, o.t_end, note);
+      if (const int code = checkpoints.after_step(step, total, step / steps_per_t, *file,
+                                                  [&](io::StateWriter& w) { save(w, step); });
+          code >= 0)
+        return code;
     }
-    if (step % sample == 0 || step == total) {
-      last = write_sample(step);
-      file->flush();
-    }
-    if (step == snap_step(next_snap)) {
-      write_snap(step);
-      ++next_snap;
-    }
-    char note[64];
-    std::snprintf(note, sizeof note, "L2 error %.3e", last.l2_velocity);
-    progress.update(step, step / steps_per_t, o.t_end, note);
-    if (const int code = checkpoints.after_step(step, total, step / steps_per_t, *file,
-                                                [&](io::StateWriter& w) { save(w, step); });
-        code >= 0)
-      return code;
+    progress.finish(o.t_end);
+    write_summary();
+    return 0;
   }
-  progress.finish(o.t_end);
-  if (!o.quiet)
-    std::fprintf(stderr, "final L2 velocity error %.4e, E/E_analytic %.6f -> %s\n", last.l2_velocity,
-                 last.kinetic_energy / last.energy_analytic, o.out.c_str());
-  return 0;
+
+  void write_summary() const {
+    if (!o.quiet)
+      std::fprintf(stderr, "final L2 velocity error %.4e, E/E_analytic %.6f -> %s\n", last.l2_velocity,
+                   last.kinetic_energy / last.energy_analytic, o.out.c_str());
+  }
+};
+
+template <typename T>
+int run(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau) {
+  TaylorGreenRun<T> tg(o, cli, kind, tau);
+  tg.open_outputs();
+  return tg.step_loop();
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
 
 #include <vector>

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "cases/driver/airfoil.hpp"
 #include "cases/driver/body_flow.hpp"
 #include "tests/moving_cylinder.hpp"
 

@@ -1,5 +1,6 @@
-// A rigid body in a refined grid with a far field: what the cylinder, static-airfoil and
-// study cases share. It wires boundary/ onto lbm/'s Grid through its step hook (walls on the
+// The body-in-a-grid driver: a rigid body in a refined grid with a far field, what the
+// cylinder, static-airfoil and study cases share (the airfoils' layout and sensors are in
+// airfoil.hpp, the snapshots in body_output.hpp). It wires boundary/ onto lbm/'s Grid through its step hook (walls on the
 // finest level after each of its steps, the far field on the coarsest), moves the body
 // along a prescribed motion, and accumulates the force and moment by momentum exchange.
 //
@@ -26,7 +27,6 @@
 #include "lbm/fields.hpp"
 #include "lbm/grid.hpp"
 #include "lbm/io/hdf5_file.hpp"
-#include "lbm/io/snapshot.hpp"
 
 namespace lbstall::bodyflow {
 
@@ -84,12 +84,7 @@ struct SetupError : std::invalid_argument {
 
 // Whether body b lies inside the finest block of grid with `margin` cells to spare (cases
 // check the extreme poses of a motion with it before running).
-inline bool fits(const GridSpec& grid, const geometry::RigidBody& b, int margin) {
-  const auto box = b.bounds();
-  const LevelRect& r = grid.rects.front();
-  return box[0] >= r.x0 + margin && box[1] >= r.y0 + margin && box[2] <= r.x0 + r.nx - margin &&
-         box[3] <= r.y0 + r.ny - margin;
-}
+bool fits(const GridSpec& grid, const geometry::RigidBody& b, int margin);
 
 // A body on every refinement level it touches. Level l (spacing h = 2^l finest cells) has
 // its own walls, in its own cells and steps: its step n runs from finest time n h to (n+1) h
@@ -526,119 +521,9 @@ class BodyFlow {
   mutable std::vector<int> cached_levels_;
 };
 
-// Writes surface distributions as group `group` (DESIGN.md §6: s, xi, x, y, cp, cf, omega_w,
-// dpds, plus rho_w and domega_dn), positions in units of `length` cells relative to the
-// body's pivot, with the attributes t and alpha (degrees).
-inline void write_surface(io::H5File& file, const std::string& group, const boundary::Surface& surface,
-                          const boundary::SurfaceValues& v, const geometry::Pose& pose_in_block, double length,
-                          double t) {
-  const std::size_t n = surface.size();
-  std::vector<double> s(n), xi(n), x(n), y(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    s[k] = surface.points[k].s;
-    xi[k] = surface.points[k].xi;
-    x[k] = (v.x[k] - pose_in_block.pivot[0]) / length;
-    y[k] = (v.y[k] - pose_in_block.pivot[1]) / length;
-  }
-  file.create_group(group);
-  file.write(group + "/s", s);
-  file.write(group + "/xi", xi);
-  file.write(group + "/x", x);
-  file.write(group + "/y", y);
-  file.write(group + "/cp", v.cp);
-  file.write(group + "/cf", v.cf);
-  file.write(group + "/omega_w", v.omega);
-  file.write(group + "/dpds", v.dpds);
-  file.write(group + "/rho_w", v.rho);
-  file.write(group + "/domega_dn", v.domega_dn);
-  file.set_attribute(group, "t", t);
-  file.set_attribute(group, "alpha", pose_in_block.alpha * 180 / 3.14159265358979323846);
-}
-
 // The finest level's relaxation time for lattice viscosity nu, or std::invalid_argument
 // naming --re where it leaves the operator's stable range (tau -> 1/2; BGK below 0.51).
-inline double finest_tau(double nu, CollisionKind collision) {
-  const double tau = d2q9::tau_of_viscosity(nu);
-  if (!(tau > 0.5 + 1e-6)) throw std::invalid_argument("--re: too large for this resolution (tau rounds to 1/2)");
-  if (collision == CollisionKind::bgk && tau < 0.51)
-    throw std::invalid_argument("--re: too large for BGK at this resolution (tau < 0.51); use rr or kbc");
-  return tau;
-}
-
-// The stall sensors of an airfoil case: their flags, and one reading of them.
-struct SensorOptions {
-  int surface_points = 512;
-  double lesp_xi = 0.3, bef_xi = 0.05;
-  void add_flags(cli::Parser& cli) {
-    cli.option("surface-points", surface_points, "surface sample points (uniform in s, xi = s^2), >= 64");
-    cli.option("lesp-xi", lesp_xi, "LESP integrates xi <= this (chords), (0, 1]");
-    cli.option("bef-xi", bef_xi, "BEF integrates xi <= this (chords), (0, 1]");
-  }
-  void check(const cli::Parser& cli) const {
-    if (surface_points < 64 || surface_points > 100000) cli.fail("--surface-points", "must be in [64, 100000]");
-    if (!(lesp_xi > 0 && lesp_xi <= 1)) cli.fail("--lesp-xi", "must be in (0, 1]");
-    if (!(bef_xi > 0 && bef_xi <= 1)) cli.fail("--bef-xi", "must be in (0, 1]");
-  }
-};
-
-struct SensorReading {
-  boundary::SurfaceValues values;
-  double lesp, bef, bef_exact;
-};
-
-// The sensors now, for a flow at Reynolds number `re` (u_ref, length: the scales).
-template <typename T>
-SensorReading read_sensors(const BodyFlow<T>& flow, const boundary::Surface& surface, const SensorOptions& o,
-                           double u_ref, double length, double re) {
-  SensorReading r{flow.measure(surface, u_ref, length), 0, 0, 0};
-  r.lesp = boundary::lesp(surface, r.values, o.lesp_xi);
-  r.bef = boundary::bef(surface, r.values, o.bef_xi);
-  r.bef_exact = boundary::bef_exact(surface, r.values, re, o.bef_xi);
-  return r;
-}
-
-// Numbered field snapshots of every level (solid cells masked) with the surface
-// distributions of the same instant (/snapshots/N, /surface/N) and the XDMF sidecar beside
-// the run file; lengths in `length` cells relative to `pivot` (finest lab cells).
-template <typename T>
-class SnapshotWriter {
- public:
-  SnapshotWriter(const std::string& h5_path, double length, double u_ref, geometry::Vec2 pivot)
-      : h5_(h5_path), xmf_(std::filesystem::path(h5_path).replace_extension(".xmf").string()),
-        length_(length), scales_{length, u_ref, -pivot[0] / length, -pivot[1] / length} {}
-  // Checkpoints: how many snapshots the file holds and the sidecar's list of them. Loading
-  // touches no file; write_sidecar() rewrites the sidecar once the run file is cut back.
-  int count() const { return count_; }
-  void save_state(io::StateWriter& out) const {
-    out.put(std::int32_t(count_));
-    io::save_xdmf_grids(out, grids_);
-  }
-  void load_state(io::StateReader& in) {
-    count_ = in.get<std::int32_t>();
-    grids_ = io::load_xdmf_grids(in);
-  }
-  void write_sidecar() const { io::write_xdmf(xmf_, h5_, grids_); }
-  void write(io::H5File& file, const BodyFlow<T>& flow, const boundary::Surface& surface,
-             const boundary::SurfaceValues& sv, double t) {
-    const geometry::RigidBody now = flow.body_now_in_block();
-    const std::string group = io::snapshot_group(count_);
-    write_surface(file, "/surface/" + group.substr(std::string("/snapshots/").size()), surface, sv, now.pose(),
-                  length_, t);
-    const std::vector<std::vector<double>> fluid = flow.fluid_masks();
-    for (auto& g : io::write_grid_snapshot(file, group, flow.grid(), t, scales_, &fluid)) grids_.push_back(g);
-    file.set_attribute(group, "alpha", now.pose().alpha * 180 / 3.14159265358979323846);
-    ++count_;
-    write_sidecar();
-    file.flush();
-  }
-
- private:
-  std::string h5_, xmf_;
-  double length_;
-  io::Scales scales_;
-  std::vector<io::XdmfGrid> grids_;
-  int count_ = 0;
-};
+double finest_tau(double nu, CollisionKind collision);
 
 // The divergence check of a body-flow case at an output sample (DESIGN.md §5): if a cell
 // of any level is unstable or the loads are not finite, says so on stderr (the time, the
@@ -699,218 +584,6 @@ std::unique_ptr<BodyFlow<T>> make_flow(const Cli& cli, const Setup& setup, const
     // Level sizes and nesting margins (lbm/grid.cpp) the case's checks did not foresee.
     cli.fail(layout_flag ? layout_flag : fit_flag, std::string("the refined levels do not fit (") + e.what() + ")");
   }
-}
-
-// An airfoil in a free stream along +x on nested levels refined around it: the layout the
-// airfoil cases share. The body level (cells_per_chord) covers the airfoil at every angle
-// in [alpha_min, alpha_max] (the swept region of a pitching run) plus `pad`, and `wake`
-// more behind it; each coarser level adds `margin`; the pivot sits at the centre of a
-// square domain; sponges line the outflow, top and bottom. With nose_levels > 0, that many
-// finer levels (each twice as fine) nest round the region the leading edge sweeps: the
-// part xi <= nose_xi of the airfoil at every angle of the range, plus nose_pad on the
-// finest of them and each coarser nose level kMinMiddleMargin of its cells more (the body
-// level grows to hold them). The body then lies on every level it touches (BodyFlow), and
-// the stall sensors read the nose on the finest. Lengths in chords, angles in radians.
-// Throws std::invalid_argument starting with the name of the flag to blame.
-inline constexpr int kMaxNoseLevels = 5;
-struct AirfoilSpec {
-  std::string naca = "0012";
-  double alpha_min = 0, alpha_max = 0;
-  double re = 1000, ma = 0.1;
-  int cells_per_chord = 64;  // on the body level
-  int levels = 4;            // the body level and the coarser ones
-  double domain = 20, pad = 0.15, margin = 0.5, sponge = 2;  // pad: at least body_clearance + 2 cells
-  double wake = 0.25;        // body level beyond the trailing edge, on top of pad
-  int nose_levels = 0;
-  double nose_xi = 0.1, nose_pad = 0.01;
-  // KBC: the only operator that runs the study's conditions (tests/test_airfoil_stability.cpp).
-  CollisionKind collision = CollisionKind::kbc;
-};
-inline int finest_cells_per_chord(const AirfoilSpec& a) { return a.cells_per_chord << a.nose_levels; }
-inline int total_levels(const AirfoilSpec& a) { return a.levels + a.nose_levels; }
-
-// The study's airfoil (DESIGN.md §1: NACA 0012, Re = 2e5, M = 0.1) on the grid the stability
-// test and the body benchmark use: 256 cells per chord, six levels, the finest level over
-// the Case A sweep from 4 to 28 deg, a 16-chord domain.
-inline AirfoilSpec pitching_study_spec() {
-  constexpr double deg = 3.14159265358979323846 / 180;
-  AirfoilSpec a;
-  a.alpha_min = 4 * deg;
-  a.alpha_max = 28 * deg;
-  a.re = 2e5;
-  a.ma = 0.1;
-  a.cells_per_chord = 256;
-  a.levels = 6;
-  a.domain = 16;
-  a.pad = 0.08;
-  a.margin = 0.25;
-  return a;
-}
-
-inline double lattice_velocity(const AirfoilSpec& a) { return a.ma * std::sqrt(d2q9::cs2); }
-
-inline Setup airfoil_setup(const AirfoilSpec& a) {
-  if (a.nose_levels < 0 || a.nose_levels > kMaxNoseLevels) throw std::invalid_argument("--nose-levels: must be in [0, 5]");
-  if (a.nose_levels > 0 && !(a.nose_xi > 0 && a.nose_xi <= 0.5))
-    throw std::invalid_argument("--nose-xi: must be in (0, 0.5] chords");
-  if (a.nose_levels > 0 && !(a.nose_pad >= 0 && a.nose_pad <= 0.5))
-    throw std::invalid_argument("--nose-pad: must be in [0, 0.5] chords");
-  if (!(a.wake >= 0 && a.wake <= 5)) throw std::invalid_argument("--wake: must be in [0, 5] chords");
-  const int k = a.nose_levels;
-  const double Nb = a.cells_per_chord, Nf = finest_cells_per_chord(a), U = lattice_velocity(a);
-  const double tau = finest_tau(U * Nf / a.re, a.collision);
-  Setup s;
-  try {
-    s.body = geometry::RigidBody(geometry::Naca4(a.naca.c_str()), geometry::Pose{});
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--naca: ") + e.what());
-  }
-  const auto& naca = std::get<geometry::Naca4>(s.body.shape());
-  geometry::Pose pose;
-  pose.pivot = {0.5 * a.domain * Nf, 0.5 * a.domain * Nf};
-  pose.chord = Nf;
-  // The swept regions (finest cells): the union of the body's boxes over the angle range,
-  // and of its nose xi <= nose_xi.
-  std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY}, nose = box;
-  auto grow = [](std::array<double, 4>& b, const geometry::Vec2& p) {
-    b = {std::min(b[0], p[0]), std::min(b[1], p[1]), std::max(b[2], p[0]), std::max(b[3], p[1])};
-  };
-  constexpr int kAngles = 32, kNosePoints = 64;
-  for (int j = 0; j <= kAngles; ++j) {
-    pose.alpha = a.alpha_min + (a.alpha_max - a.alpha_min) * j / kAngles;
-    s.body.set_pose(pose);
-    s.swept.push_back(pose);
-    const auto b = s.body.bounds();
-    grow(box, {b[0], b[1]});
-    grow(box, {b[2], b[3]});
-    const double sn = std::sqrt(a.nose_xi);
-    for (int m = -kNosePoints; m <= kNosePoints; ++m) grow(nose, pose.to_lab(naca.surface(sn * m / kNosePoints)));
-  }
-  pose.alpha = a.alpha_min;
-  s.body.set_pose(pose);
-  // Nose levels j = 0 ... k-1 (cells 2^j finest cells), each in its own cells, the finest
-  // round the nose box plus the pad (at least the fit's reach and the clearance of a
-  // level's edge), each coarser one kMinMiddleMargin of its cells beyond the finer.
-  std::vector<LevelRect> rects;
-  constexpr int kAlign = 8;
-  auto floor_to = [](double v, int m) { return static_cast<int>(std::floor(v / m)) * m; };
-  auto ceil_to = [](double v, int m) { return static_cast<int>(std::ceil(v / m)) * m; };
-  double lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;  // the last nose level, finest cells
-  for (int j = 0; j < k; ++j) {
-    const double h = 1 << j;
-    double x0, y0, x1, y1;  // in level-j cells
-    if (j == 0) {
-      const double p = std::max(a.nose_pad * Nf, boundary::kPressureFitRadius + kFitEdgeCells + 4.0);
-      x0 = nose[0] - p, y0 = nose[1] - p, x1 = nose[2] + p, y1 = nose[3] + p;
-    } else {
-      x0 = lo_x / h - kMinMiddleMargin, y0 = lo_y / h - kMinMiddleMargin;
-      x1 = hi_x / h + kMinMiddleMargin, y1 = hi_y / h + kMinMiddleMargin;
-    }
-    LevelRect r;
-    r.x0 = floor_to(x0, kAlign);
-    r.y0 = floor_to(y0, kAlign);
-    r.nx = ceil_to(x1, kAlign) - r.x0;
-    r.ny = ceil_to(y1, kAlign) - r.y0;
-    rects.push_back(r);
-    lo_x = h * r.x0, lo_y = h * r.y0, hi_x = h * (r.x0 + r.nx), hi_y = h * (r.y0 + r.ny);
-  }
-  // The body level: the swept body plus the pad and the wake, and the nose levels with
-  // kMinMiddleMargin of its cells to spare.
-  const double hb = 1 << k;
-  const double pad = std::max(a.pad * Nf, (body_clearance(a.levels) + 2) * hb);
-  std::array<double, 4> body_box{box[0] - pad, box[1] - pad, box[2] + pad + a.wake * Nf, box[3] + pad};
-  if (k > 0) {
-    const double m = (kMinMiddleMargin + kAlign) * hb;
-    body_box = {std::min(body_box[0], lo_x - m), std::min(body_box[1], lo_y - m), std::max(body_box[2], hi_x + m),
-                std::max(body_box[3], hi_y + m)};
-  }
-  NestedLayout L;
-  L.domain_x = L.domain_y = a.domain;
-  L.center_x = 0.5 * (body_box[0] + body_box[2]) / Nf;
-  L.center_y = 0.5 * (body_box[1] + body_box[3]) / Nf;
-  L.finest_half_x = 0.5 * (body_box[2] - body_box[0]) / Nf;
-  L.finest_half_y = 0.5 * (body_box[3] - body_box[1]) / Nf;
-  L.margin = a.margin;
-  L.levels = a.levels;
-  L.cells_per_unit = a.cells_per_chord;
-  try {
-    for (const LevelRect& r : nested_rects(L)) rects.push_back(r);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--levels: ") + e.what());
-  }
-  if (k > 0) {
-    // The nose levels must sit inside the body level (it was grown to hold them; a domain
-    // too small for it clips it).
-    const LevelRect &f = rects[k - 1], &c = rects[k];
-    if (f.x0 / 2 - c.x0 < kMinMiddleMargin || f.y0 / 2 - c.y0 < kMinMiddleMargin ||
-        c.x0 + c.nx - (f.x0 + f.nx) / 2 < kMinMiddleMargin || c.y0 + c.ny - (f.y0 + f.ny) / 2 < kMinMiddleMargin)
-      throw std::invalid_argument("--nose-xi: the nose patch leaves the airfoil's level");
-  }
-  const int levels = total_levels(a);
-  const int coarse = 1 << (a.levels - 1), sponge = static_cast<int>(std::lround(a.sponge * Nb / coarse));
-  if (levels > 1) {
-    const LevelRect& top = rects.back();
-    const LevelRect& next = rects[levels - 2];
-    if (next.x0 / 2 < sponge + kMinNestingMargin || next.y0 / 2 < sponge + kMinNestingMargin ||
-        (next.x0 + next.nx) / 2 > top.nx - sponge - kMinNestingMargin ||
-        (next.y0 + next.ny) / 2 > top.ny - sponge - kMinNestingMargin)
-      throw std::invalid_argument("--domain: too small for the refined levels and the sponges");
-  }
-  s.grid.rects = rects;
-  s.grid.edge_x = s.grid.edge_y = Edge::open;
-  s.grid.tau_finest = tau;
-  s.grid.collision = a.collision;
-  s.far.ux = U;
-  s.far.sponge_width = {0, sponge, sponge, sponge};
-  s.impulse_spreading_steps = 1 / U;
-  return s;
-}
-
-// The nose patch and the wake pad of an airfoil case (AirfoilSpec): their flags, checks and
-// what they set. levels < 0: the case's default (a preset's).
-struct NoseOptions {
-  int levels = -1;
-  double xi = 0.1, pad = 0.01, wake = 0.25;
-  void add_flags(cli::Parser& cli, const char* levels_help) {
-    cli.option("nose-levels", levels, levels_help);
-    cli.option("nose-xi", xi, "the nose levels hold the airfoil's xi <= this at every angle of the run, chords, (0, 0.5]; >= --bef-xi");
-    cli.option("nose-pad", pad, "finest nose level beyond that region, chords, [0, 0.5]");
-    cli.option("wake", wake, "the airfoil's level beyond the trailing edge, chords, [0, 5]");
-  }
-  void check(const cli::Parser& cli, const SensorOptions& sensors, bool preset_default) const {
-    if (levels < (preset_default ? -1 : 0) || levels > kMaxNoseLevels)
-      cli.fail("--nose-levels", preset_default ? "must be -1 (the preset's) or in [0, 5]" : "must be in [0, 5]");
-    if (!(xi > 0 && xi <= 0.5)) cli.fail("--nose-xi", "must be in (0, 0.5] chords");
-    if (!(pad >= 0 && pad <= 0.5)) cli.fail("--nose-pad", "must be in [0, 0.5] chords");
-    if (!(wake >= 0 && wake <= 5)) cli.fail("--wake", "must be in [0, 5] chords");
-    if (levels != 0 && xi < sensors.bef_xi) cli.fail("--nose-xi", "the nose patch must hold the BEF zone: must be >= --bef-xi");
-  }
-  void apply(AirfoilSpec& a, int default_levels) const {
-    a.nose_levels = levels >= 0 ? levels : default_levels;
-    a.nose_xi = xi;
-    a.nose_pad = pad;
-    a.wake = wake;
-  }
-};
-
-// Where the stall sensors are read (BodyFlow::surface_levels): every point of the BEF zone
-// (xi <= bef_xi) on the finest level at every swept pose, and every point of the LESP zone
-// on some level. Empty when they are, else what is wrong, for the case to report against
-// its nose-patch flag before anything runs.
-template <typename T>
-std::string sensor_zone_problem(const BodyFlow<T>& flow, const boundary::Surface& surface, double bef_xi, double lesp_xi) {
-  const std::vector<int> level = flow.surface_levels(surface);
-  int coarsest = 0;
-  for (std::size_t k = 0; k < surface.size(); ++k) {
-    const double xi = surface.points[k].xi;
-    if (xi <= lesp_xi && level[k] < 0)
-      return "a point of the LESP zone (xi = " + std::to_string(xi) + ") lies on no level with the body";
-    if (xi <= bef_xi) coarsest = std::max(coarsest, level[k]);
-  }
-  if (coarsest > 0)
-    return "the finest level does not hold the BEF zone (xi <= " + std::to_string(bef_xi) +
-           ") at every angle of the run: part of it is read on level " + std::to_string(coarsest);
-  return {};
 }
 
 }  // namespace lbstall::bodyflow

@@ -1,6 +1,13 @@
-// What every case binary does around its time loop: open the run file before any work
-// (so an unwritable path is a clean error), record the code version and every parameter as
-// root attributes, and report progress on stderr.
+// cases/driver/: the run machinery the case binaries share, so that a case is its set-up
+// and its time loop: the flag parser (cli.hpp), the run file, its parameters and the
+// progress line (this header), checkpoints, restart and a clean stop on signals
+// (checkpoint.hpp), the body-in-a-grid driver that wires boundary/ onto lbm/'s refined grid
+// (body_flow.hpp) with its snapshots (body_output.hpp), and the airfoil cases' layout and
+// stall sensors (airfoil.hpp). It knows no particular case: the cases in cases/ compose it.
+//
+// This header: what every case binary does around its time loop: open the run file before
+// any work (so an unwritable path is a clean error), record the code version and every
+// parameter as root attributes, and report progress on stderr.
 #pragma once
 
 #include <chrono>
