@@ -43,104 +43,128 @@ struct Options : run::RunFlags {
   bodyflow::NoseOptions nose{0, 0.1, 0.01, 0.0};  // no nose levels, no wake pad: the validation layout
 };
 
+// One run: the flow, the run file and the time loop's position, which with the flow and
+// the snapshot list is what a checkpoint holds.
 template <typename T>
-int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t) {
-  auto flow = bodyflow::make_flow<T>(cli, setup, "--pad", "--cells-per-chord");
+struct StaticAirfoilRun {
+  StaticAirfoilRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t)
+      : o(o), cli(cli), steps_per_t(steps_per_t), flow(bodyflow::make_flow<T>(cli, setup, "--pad", "--cells-per-chord")),
+        checkpoints(o.checkpoint, "static_airfoil", config, steps_per_t / per),
+        surface(boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points)),
+        snapshots(o.out, N, U, flow->body().pose().pivot) {
+    if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
+        !why.empty())
+      cli.fail(o.nose.levels > 0 ? "--nose-xi" : "--pad", why);
+  }
+
+  const Options& o;
+  const cli::Parser& cli;
+  const double steps_per_t;
+  std::unique_ptr<bodyflow::BodyFlow<T>> flow;
   const double N = double(o.cells_per_chord << o.nose.levels), U = o.ma * std::sqrt(d2q9::cs2), q = 0.5 * U * U * N;
   const int per = flow->fine_steps_per_advance();
   const long total = static_cast<long>(std::ceil(o.t_end * steps_per_t / per));
   const long sample = std::max<long>(1, std::lround(o.sample_every * steps_per_t / per));
   const long snap = o.snapshot_every > 0 ? std::max<long>(1, std::lround(o.snapshot_every * steps_per_t / per)) : 0;
   const std::string config = run::configuration(cli);
-  run::Checkpointer checkpoints(o.checkpoint, "static_airfoil", config, steps_per_t / per);
-  const boundary::Surface surface =
-      boundary::naca_surface(std::get<geometry::Naca4>(flow->body().shape()), o.sensors.surface_points);
-  if (const std::string why = bodyflow::sensor_zone_problem(*flow, surface, o.sensors.bef_xi, o.sensors.lesp_xi);
-      !why.empty())
-    cli.fail(o.nose.levels > 0 ? "--nose-xi" : "--pad", why);
-  bodyflow::SnapshotWriter<T> snapshots(o.out, N, U, flow->body().pose().pivot);
-  // What a checkpoint holds: the flow, the loop's position, what the run file holds.
+  run::Checkpointer checkpoints;
+  const boundary::Surface surface;
+  bodyflow::SnapshotWriter<T> snapshots;
   long k0 = 0;
   std::uint64_t samples = 0;
-  auto save = [&](io::StateWriter& w, long k) {
+  std::unique_ptr<io::H5File> file;
+
+  void save(io::StateWriter& w, long k) const {
     w.section("static_airfoil");
     flow->save_state(w);
     w.put(std::int64_t(k));
     w.put(samples);
     snapshots.save_state(w);
-  };
-  auto file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) {
+  }
+  run::Resumed load(io::StateReader& in) {
     in.section("static_airfoil");
     flow->load_state(in);
     k0 = static_cast<long>(in.get<std::int64_t>());
     in.get(samples);
     snapshots.load_state(in);
     return run::Resumed{k0, samples, snapshots.count()};
-  });
-  if (o.checkpoint.restarting()) snapshots.write_sidecar();
-  auto snapshot = [&](double t) { snapshots.write(*file, *flow, surface, flow->measure(surface, U, N), t); };
-  run::write_parameters(*file, cli, "static_airfoil");
-  file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
-  file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
-
-  const double a = o.alpha * std::numbers::pi / 180;
-  run::catch_stop_signals();
-  run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
-  for (long k = k0 + 1; k <= total; ++k) {
-    flow->advance();
-    const double t = flow->fine_steps() / steps_per_t;
-    if (k % sample == 0 || k == total) {
-      const auto L = flow->take_interval().load;
-      // The stream is along +x, so wind axes are the lab axes; nose-up is clockwise (-z).
-      const double cd = L.fx / q, cl = L.fy / q, cm = -L.mz / (q * N);
-      file->append("/timeseries/t", t);
-      file->append("/timeseries/alpha", o.alpha);
-      file->append("/timeseries/cd", cd);
-      file->append("/timeseries/cl", cl);
-      file->append("/timeseries/cm", cm);
-      // Body axes, for comparison with sources that report normal and chordwise forces.
-      file->append("/timeseries/cn", cl * std::cos(a) + cd * std::sin(a));
-      // The sensor and the surface force (pressure + friction), a check of the exchange.
-      const bodyflow::SensorReading r = bodyflow::read_sensors(*flow, surface, o.sensors, U, N, o.re);
-      const double lesp = r.lesp, bef = r.bef;
-      const boundary::WallLoad F = boundary::surface_force(surface, r.values, N, flow->body_now_in_block().pose().pivot);
-      file->append("/timeseries/lesp", lesp);
-      file->append("/timeseries/bef", bef);
-      file->append("/timeseries/bef_exact", r.bef_exact);
-      file->append("/timeseries/cd_surface", F.fx / q);
-      file->append("/timeseries/cl_surface", F.fy / q);
-      file->append("/timeseries/cm_surface", -F.mz / (q * N));
-      ++samples;
-      if (bodyflow::report_divergence(*file, "static_airfoil", *flow, t, N, "c", U, std::isfinite(cd + cl + cm),
-                                      samples % bodyflow::kCellCheckSamples == 0)) {
-        snapshot(t);
-        return 3;
-      }
-      char note[128];
-      std::snprintf(note, sizeof note, "cl %.4f cd %.4f cm %+.4f LESP %.4f BEF %+.4f", cl, cd, cm, lesp, bef);
-      progress.update(k * per, t, o.t_end, note);
-      file->flush();
-    }
-    if ((snap && k % snap == 0) || k == total) snapshot(t);
-    if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
-      return code;
   }
-  progress.finish(o.t_end);
-  file->flush();
-  return 0;
+
+  // The run file, created or (restarting) continued, with its root attributes.
+  void open_outputs() {
+    file = run::open_run(cli, o.out, checkpoints, config, total, [&](io::StateReader& in) { return load(in); });
+    if (o.checkpoint.restarting()) snapshots.write_sidecar();
+    run::write_parameters(*file, cli, "static_airfoil");
+    file->set_attribute("/", "tau_finest", 1 / flow->grid().relaxation(0).omega);
+    file->set_attribute("/", "fine_steps_per_unit_time", steps_per_t);
+  }
+  void snapshot(double t) { snapshots.write(*file, *flow, surface, flow->measure(surface, U, N), t); }
+
+  // The time series at output sample t: the loads, the sensors and the surface force; the
+  // sensors' reading.
+  bodyflow::SensorReading write_sample(double t, double cl, double cd, double cm) {
+    const double a = o.alpha * std::numbers::pi / 180;
+    file->append("/timeseries/t", t);
+    file->append("/timeseries/alpha", o.alpha);
+    file->append("/timeseries/cd", cd);
+    file->append("/timeseries/cl", cl);
+    file->append("/timeseries/cm", cm);
+    // Body axes, for comparison with sources that report normal and chordwise forces.
+    file->append("/timeseries/cn", cl * std::cos(a) + cd * std::sin(a));
+    // The sensor and the surface force (pressure + friction), a check of the exchange.
+    const bodyflow::SensorReading r = bodyflow::read_sensors(*flow, surface, o.sensors, U, N, o.re);
+    const boundary::WallLoad F = boundary::surface_force(surface, r.values, N, flow->body_now_in_block().pose().pivot);
+    file->append("/timeseries/lesp", r.lesp);
+    file->append("/timeseries/bef", r.bef);
+    file->append("/timeseries/bef_exact", r.bef_exact);
+    file->append("/timeseries/cd_surface", F.fx / q);
+    file->append("/timeseries/cl_surface", F.fy / q);
+    file->append("/timeseries/cm_surface", -F.mz / (q * N));
+    return r;
+  }
+
+  // The steps, output samples, snapshots and checkpoints; the exit code.
+  int step_loop() {
+    run::catch_stop_signals();
+    run::Progress progress(total * per, flow->cell_updates_per_fine_step(), o.quiet, 2.0, k0 * per);
+    for (long k = k0 + 1; k <= total; ++k) {
+      flow->advance();
+      const double t = flow->fine_steps() / steps_per_t;
+      if (k % sample == 0 || k == total) {
+        const auto L = flow->take_interval().load;
+        // The stream is along +x, so wind axes are the lab axes; nose-up is clockwise (-z).
+        const double cd = L.fx / q, cl = L.fy / q, cm = -L.mz / (q * N);
+        const bodyflow::SensorReading r = write_sample(t, cl, cd, cm);
+        const double lesp = r.lesp, bef = r.bef;
+        ++samples;
+        if (bodyflow::report_divergence(*file, "static_airfoil", *flow, t, N, "c", U, std::isfinite(cd + cl + cm),
+                                        samples % bodyflow::kCellCheckSamples == 0)) {
+          snapshot(t);
+          return 3;
+        }
+        char note[128];
+        std::snprintf(note, sizeof note, "cl %.4f cd %.4f cm %+.4f LESP %.4f BEF %+.4f", cl, cd, cm, lesp, bef);
+        progress.update(k * per, t, o.t_end, note);
+        file->flush();
+      }
+      if ((snap && k % snap == 0) || k == total) snapshot(t);
+      if (const int code = checkpoints.after_step(k, total, t, *file, [&](io::StateWriter& w) { save(w, k); }); code >= 0)
+        return code;
+    }
+    progress.finish(o.t_end);
+    file->flush();
+    return 0;
+  }
+};
+
+template <typename T>
+int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t) {
+  StaticAirfoilRun<T> airfoil(o, cli, setup, steps_per_t);
+  airfoil.open_outputs();
+  return airfoil.step_loop();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
-  o.out = "static_airfoil.h5";
-  cli::Parser cli("static_airfoil",
-                  "A NACA 4-digit airfoil at a fixed angle of attack in a free stream, on nested refined\n"
-                  "levels with a far field (velocity inflow, pressure outflow, sponges). Writes /timeseries\n"
-                  "(t, alpha, cd, cl, cm, cn, lesp, bef, bef_exact, and the surface-integrated cd, cl, cm),\n"
-                  "surface distributions (/surface) and vorticity snapshots (HDF5 + XDMF). Lengths in chords,\n"
-                  "time in c/U, Re = U c / nu, Ma = U / c_s.");
+void add_flags(cli::Parser& cli, Options& o) {
   cli.option("naca", o.naca, "NACA 4-digit section");
   cli.option("alpha", o.alpha, "angle of attack in degrees, (-90, 90)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");
@@ -159,8 +183,10 @@ int main(int argc, char** argv) {
   cli.option("snapshot-every", o.snapshot_every, "snapshot and surface interval in c/U (0: the last only)");
   o.sensors.add_flags(cli);
   o.add_run_flags(cli, "c/U");
-  cli.parse(argc, argv);
+}
 
+// The checks of the flags (exit 2 naming the flag); the collision operator they select.
+CollisionKind check_flags(const cli::Parser& cli, const Options& o) {
   if (!(std::abs(o.alpha) < 90)) cli.fail("--alpha", "must be in (-90, 90) degrees");
   if (!(o.re > 0)) cli.fail("--re", "must be > 0");
   if (!(o.ma > 0 && o.ma < 0.3)) cli.fail("--ma", "must be in (0, 0.3): the lattice is weakly compressible");
@@ -181,8 +207,11 @@ int main(int argc, char** argv) {
   o.sensors.check(cli);
   o.nose.check(cli, o.sensors, false);
   if ((o.cells_per_chord << o.nose.levels) > 16384) cli.fail("--nose-levels", "more than 16384 cells per chord at the nose");
-  o.check_run_flags(cli, o.t_end);
+  return kind;
+}
 
+// The airfoil's layout from the flags.
+bodyflow::AirfoilSpec make_spec(const Options& o, CollisionKind kind) {
   bodyflow::AirfoilSpec spec;
   spec.naca = o.naca;
   spec.alpha_min = spec.alpha_max = o.alpha * std::numbers::pi / 180;
@@ -196,6 +225,26 @@ int main(int argc, char** argv) {
   spec.margin = o.margin;
   spec.sponge = o.sponge;
   spec.collision = kind;
+  return spec;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  o.out = "static_airfoil.h5";
+  cli::Parser cli("static_airfoil",
+                  "A NACA 4-digit airfoil at a fixed angle of attack in a free stream, on nested refined\n"
+                  "levels with a far field (velocity inflow, pressure outflow, sponges). Writes /timeseries\n"
+                  "(t, alpha, cd, cl, cm, cn, lesp, bef, bef_exact, and the surface-integrated cd, cl, cm),\n"
+                  "surface distributions (/surface) and vorticity snapshots (HDF5 + XDMF). Lengths in chords,\n"
+                  "time in c/U, Re = U c / nu, Ma = U / c_s.");
+  add_flags(cli, o);
+  cli.parse(argc, argv);
+  const CollisionKind kind = check_flags(cli, o);
+  o.check_run_flags(cli, o.t_end);
+
+  const bodyflow::AirfoilSpec spec = make_spec(o, kind);
   bodyflow::Setup s;
   try {
     s = bodyflow::airfoil_setup(spec);
