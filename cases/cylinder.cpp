@@ -83,6 +83,8 @@ struct Probes {
 
 // One run: the flow, the run file and the time loop's position, which with the flow is what
 // a checkpoint holds (the run file holds only time series until the end).
+// The members are set up in the order they are declared (the flow and every check before the
+// run file exists).
 template <typename T>
 struct CylinderRun {
   CylinderRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t,

@@ -113,6 +113,8 @@ void write_events(io::H5File& file, const control::Controller& controller) {
 // time loop's own state, which with the flow, the controller and the snapshot list is what
 // a checkpoint holds. Loop steps k = -settle + 1 ... 0 settle the flow at alpha0, k = 1
 // ... total are the run (t = k per / steps_per_t); k0 is the last step done.
+// The members are set up in the order they are declared (the flow and every check before the
+// run file exists).
 template <typename T>
 struct StudyRun {
   StudyRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, const bodyflow::AirfoilSpec& spec,

@@ -45,6 +45,8 @@ struct Options : run::RunFlags {
 
 // One run: the flow, the run file and the time loop's position, which with the flow and
 // the snapshot list is what a checkpoint holds.
+// The members are set up in the order they are declared (the flow and every check before the
+// run file exists).
 template <typename T>
 struct StaticAirfoilRun {
   StaticAirfoilRun(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, double steps_per_t)

@@ -30,6 +30,8 @@ struct Options : run::RunFlags {
 
 // One run: the lattice, the run file and the time loop's own state, which with the lattice
 // is what a checkpoint holds.
+// The members are set up in the order they are declared (the lattice and every check before the
+// run file exists).
 template <typename T>
 struct TaylorGreenRun {
   TaylorGreenRun(const Options& o, const cli::Parser& cli, CollisionKind kind, double tau)

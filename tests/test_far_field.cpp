@@ -1,6 +1,6 @@
 // The far field of the airfoil cases (boundary/far_field.hpp) against what an open boundary
 // must do: let an acoustic pulse leave the domain with little reflected, and hold the
-// pressure level p_inf. The layout is the study's outermost block (cases/driver/body_flow.hpp,
+// pressure level p_inf. The layout is the study's outermost block (cases/driver/airfoil.cpp,
 // airfoil_setup): a stream U = M c_s, M = 0.1, entering through a velocity edge on the left,
 // leaving through a pressure edge on the right, velocity edges at the bottom and top, and
 // sponges of a quadratic ramp on the right, bottom and top (none upstream).

@@ -1,8 +1,9 @@
 // The body-in-a-grid driver: a rigid body in a refined grid with a far field, what the
 // cylinder, static-airfoil and study cases share (the airfoils' layout and sensors are in
-// airfoil.hpp, the snapshots in body_output.hpp). It wires boundary/ onto lbm/'s Grid through its step hook (walls on the
-// finest level after each of its steps, the far field on the coarsest), moves the body
-// along a prescribed motion, and accumulates the force and moment by momentum exchange.
+// airfoil.hpp, the snapshots in body_output.hpp). It wires boundary/ onto lbm/'s Grid
+// through its step hook (walls on the finest level after each of its steps, the far field
+// on the coarsest), moves the body along a prescribed motion, and accumulates the force and
+// moment by momentum exchange.
 //
 // Units: lattice units of the finest level; lab coordinates in finest cells from the
 // domain corner, so cell (i, j) of level 0 has its centre at (x0 + i + 1/2, y0 + j + 1/2).
@@ -10,7 +11,6 @@
 #pragma once
 
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <functional>
 #include <stdexcept>
