@@ -14,7 +14,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "cases/body_flow.hpp"
+#include "cases/driver/airfoil.hpp"
+#include "cases/driver/body_flow.hpp"
 
 #include <vector>
 

@@ -1,6 +1,6 @@
 // The far field of the airfoil cases (boundary/far_field.hpp) against what an open boundary
 // must do: let an acoustic pulse leave the domain with little reflected, and hold the
-// pressure level p_inf. The layout is the study's outermost block (cases/body_flow.hpp,
+// pressure level p_inf. The layout is the study's outermost block (cases/driver/airfoil.cpp,
 // airfoil_setup): a stream U = M c_s, M = 0.1, entering through a velocity edge on the left,
 // leaving through a pressure edge on the right, velocity edges at the bottom and top, and
 // sponges of a quadratic ramp on the right, bottom and top (none upstream).
@@ -134,12 +134,18 @@ TEST(FarField, AcousticPulseLeavesAndThePressureLevelHolds) {
     const double R = r.reflected / r.peak;
     std::printf("sponge %d cells%s: wave on the border %.3e, reflected %.3e (R = %.3f), level %.2e (spread mass %.2e)\n",
                 c.sponge, c.upstream ? " (upstream too)" : "", r.peak, r.reflected, R, r.level, spread_mass);
-    if (c.sponge == 0) EXPECT_LT(R, 1.1);
+    if (c.sponge == 0) {
+      EXPECT_LT(R, 1.1);
+    }
     EXPECT_LT(R, last) << c.sponge << (c.upstream ? " with upstream" : "");
-    if (c.sponge == 32) EXPECT_LT(R, 0.25);
+    if (c.sponge == 32) {
+      EXPECT_LT(R, 0.25);
+    }
     // Edges alone leave the reflected waves in the window at the end (its level -1.3e-5 is
     // theirs); the level is the pressure edge's where the sponges have taken the waves.
-    if (c.sponge > 0) EXPECT_LT(std::abs(r.level), 0.1 * spread_mass) << c.sponge;
+    if (c.sponge > 0) {
+      EXPECT_LT(std::abs(r.level), 0.1 * spread_mass) << c.sponge;
+    }
     last = R;
   }
 }

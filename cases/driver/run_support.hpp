@@ -1,6 +1,13 @@
-// What every case binary does around its time loop: open the run file before any work
-// (so an unwritable path is a clean error), record the code version and every parameter as
-// root attributes, and report progress on stderr.
+// cases/driver/: the run machinery the case binaries share, so that a case is its set-up
+// and its time loop: the flag parser (cli.hpp), the run file, its parameters and the
+// progress line (this header), checkpoints, restart and a clean stop on signals
+// (checkpoint.hpp), the body-in-a-grid driver that wires boundary/ onto lbm/'s refined grid
+// (body_flow.hpp) with its snapshots (body_output.hpp), and the airfoil cases' layout and
+// stall sensors (airfoil.hpp). It knows no particular case: the cases in cases/ compose it.
+//
+// This header: what every case binary does around its time loop: open the run file before
+// any work (so an unwritable path is a clean error), record the code version and every
+// parameter as root attributes, and report progress on stderr.
 #pragma once
 
 #include <chrono>
@@ -8,8 +15,8 @@
 #include <memory>
 #include <string>
 
-#include "cases/checkpoint.hpp"
-#include "cases/cli.hpp"
+#include "cases/driver/checkpoint.hpp"
+#include "cases/driver/cli.hpp"
 #include "lbm/io/hdf5_file.hpp"
 
 namespace lbstall::run {
@@ -35,7 +42,7 @@ const char* code_version();
 std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing = false);
 
 // Root attributes: case name, code version, every flag (numbers as float64, text options
-// and switches as text), the configuration a restart must match (cases/checkpoint.hpp),
+// and switches as text), the configuration a restart must match (cases/driver/checkpoint.hpp),
 // and the options as a config file (config_toml).
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
 

@@ -1,7 +1,3 @@
-// cases/: one binary per study case (validation cases, Case A, Case B) and what they
-// share: this command-line parser, progress reporting and run-file helpers. Case code
-// composes lbm/ (and later boundary/, control/); it never implements numerics itself.
-//
 // This header: the command line and config files of every case binary, on CLI11 (Debian's
 // libcli11-dev). Every flag is "--name VALUE" (or a bare switch), has a default, a help
 // line and a group of --help (resolution, motion, control, output, run). Every option can
