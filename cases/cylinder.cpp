@@ -268,28 +268,39 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
 }
 
 void add_flags(cli::Parser& cli, Options& o) {
+  cli.group("Flow");
   cli.option("setup", o.setup, "channel | unconfined");
+  cli.group("Motion");
   cli.option("motion", o.motion, "fixed | rotating | oscillating | translating (upstream at U, for --freestream 0)");
+  cli.group("Flow");
   cli.option("re", o.re, "Reynolds number U D / nu (> 0)");
+  cli.group("Resolution");
   cli.option("cells-per-diameter", o.cells_per_diameter, "cells per D on the finest level (channel: a multiple of 10)");
   cli.option("u-lattice", o.u_lattice, "U in lattice units, (0, 0.15]");
+  cli.group("Motion");
   cli.option("rotation-rate", o.rotation_rate, "rotating: surface speed / U");
   cli.option("amplitude", o.amplitude, "oscillating: amplitude A / D");
   cli.option("frequency", o.frequency, "oscillating: frequency f D / U");
   cli.option("kc", o.kc, "oscillating: Keulegan-Carpenter number 2 pi A / D; > 0 sets A = KC D/(2 pi), f = U/(KC D)");
+  cli.group("Flow");
   cli.option("freestream", o.freestream, "unconfined: free-stream speed / U (0: fluid at rest)");
+  cli.group("Resolution");
   cli.option("domain-x", o.domain_x, "unconfined: domain length in D");
   cli.option("domain-y", o.domain_y, "unconfined: domain height in D");
   cli.option("center-x", o.center_x, "unconfined: cylinder centre from the inlet, in D");
   cli.option("levels", o.levels, "grid levels (1: uniform; unconfined only above 1)");
   cli.option("refined-half", o.refined_half, "unconfined: half-size of the finest region, in D");
   cli.option("sponge-cells", o.sponge_cells, "unconfined: sponge width in coarsest cells (0: 2 D)");
+  cli.group("Numerics");
   cli.option("collision", o.collision, "collision operator: bgk | rr | kbc");
   cli.option("refill", o.refill, "fresh-cell refill: extrapolated | equilibrium | none");
   cli.option("real", o.real, "stored real type: float | double");
+  cli.group("Run");
   cli.option("t-end", o.t_end, "end time in D/U (> 0)");
+  cli.group("Flow");
   cli.option("ramp", o.ramp, "channel: start-up time of the inflow, in D/U (>= 0; sin^2 ramp; unconfined runs start from uniform flow)");
   cli.option("kick", o.kick, "unconfined: duration (D/U) of a transverse far-field pulse 0.1 U sin(pi t/kick) that starts shedding early (0: none)");
+  cli.group("Output");
   cli.option("sample-every", o.sample_every, "time-series interval in D/U (> 0)");
   cli.option("surface-points", o.surface_points, "surface sample points (uniform in angle), >= 16");
   o.add_run_flags(cli, "D/U");

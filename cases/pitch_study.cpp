@@ -326,7 +326,9 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
 
 void add_flags(cli::Parser& cli, Options& o, control::MotionParams& motion, control::ControllerParams& ctl,
                bool case_b) {
+  cli.group("Control");
   cli.option("control", o.control, "which criterion triggers control: none | bef | lesp");
+  cli.group("Resolution");
   cli.option("preset", o.preset,
              "resolution: quick (128 cells/c on the airfoil, 5 levels, 2 nose levels: 512 at the nose) | default "
              "(256, 6, 2: 1024) | fine (512, 7, 2: 2048)");
@@ -334,11 +336,14 @@ void add_flags(cli::Parser& cli, Options& o, control::MotionParams& motion, cont
   cli.option("levels", o.levels, "levels from the airfoil's outwards (0: the preset's)");
   o.nose.add_flags(cli, "finer levels round the swept leading edge, each 2x finer, [0, 5] (-1: the preset's; 0: none)");
   cli.option("domain", o.domain, "side of the square domain in chords (0: 40)");
+  cli.group("Flow");
   cli.option("naca", o.naca, "symmetric NACA 4-digit section (00xx)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");
   cli.option("ma", o.ma, "Mach number U / c_s, (0, 0.3)");
+  cli.group("Numerics");
   cli.option("collision", o.collision, "collision operator: kbc | rr | bgk");
   cli.option("real", o.real, "stored real type: float | double");
+  cli.group("Motion");
   cli.option("alpha0", motion.alpha0_deg, "angle at t = 0, degrees");
   cli.option("t-ramp", motion.t_ramp, "tanh start time scale t_r");
   if (case_b) {
@@ -349,6 +354,7 @@ void add_flags(cli::Parser& cli, Options& o, control::MotionParams& motion, cont
   } else {
     cli.option("pitch-rate", motion.pitch_rate, "final pitch rate alpha_dot_0, rad per unit t");
   }
+  cli.group("Control");
   cli.option("sigma-ctrl", ctl.tracking.sigma_ctrl, "trigger threshold on sigma, in (-1, 0)");
   cli.option("t-warm", ctl.tracking.t_warm, "warm-up before the references track, >= 0");
   cli.option("alpha-target", ctl.alpha_target_deg,
@@ -358,12 +364,17 @@ void add_flags(cli::Parser& cli, Options& o, control::MotionParams& motion, cont
     cli.option("resume-length", ctl.resume_length, "logistic resumption length L, > 0");
     cli.option("resume-epsilon", ctl.resume_epsilon, "logistic start value eps, in (0, 0.5)");
   }
+  cli.group("Run");
   cli.option("t-end", o.t_end, "end time in c/U (> 0)");
   cli.option("t-settle", o.t_settle, "static run at alpha0 before t = 0, c/U (>= 0; not in the output)");
+  cli.group("Output");
   cli.option("sample-every", o.sample_every, "time-series interval in c/U (> 0; the controller steps every coarsest step)");
   cli.option("snapshot-every", o.snapshot_every, "field and surface snapshot interval in c/U (0: the last only)");
+  cli.group("Control");
   cli.option("sensor-filter", o.sensor_filter, "time constant (c/U) of the causal filter between sensors and trackers, >= 0 (0: raw)");
+  cli.group("Numerics");
   cli.option("wall-fade", o.wall_fade, "cells near the moving wall that fade out of (into) the flow before they turn solid (fluid), [0, 0.5] (0: off)");
+  cli.group("Output");
   cli.option("snapshot-alphas", o.snapshot_alphas, "also snapshot when alpha first rises past each of these angles (deg, comma-separated)");
   cli.option("snapshot-times", o.snapshot_times, "also snapshot at these times (c/U, comma-separated)");
   o.sensors.add_flags(cli);

@@ -167,10 +167,12 @@ int run(const Options& o, const cli::Parser& cli, const bodyflow::Setup& setup, 
 }
 
 void add_flags(cli::Parser& cli, Options& o) {
+  cli.group("Flow");
   cli.option("naca", o.naca, "NACA 4-digit section");
   cli.option("alpha", o.alpha, "angle of attack in degrees, (-90, 90)");
   cli.option("re", o.re, "Reynolds number U c / nu (> 0)");
   cli.option("ma", o.ma, "Mach number U / c_s, (0, 0.3)");
+  cli.group("Resolution");
   cli.option("cells-per-chord", o.cells_per_chord, "cells per chord on the airfoil's level (>= 16)");
   cli.option("levels", o.levels, "levels from the airfoil's outwards, [1, 8]");
   o.nose.add_flags(cli, "finer levels round the leading edge, each 2x finer, [0, 5] (0: none)");
@@ -178,9 +180,12 @@ void add_flags(cli::Parser& cli, Options& o) {
   cli.option("pad", o.pad, "the airfoil's level beyond the airfoil, chords");
   cli.option("level-margin", o.margin, "each coarser region beyond the finer one, chords");
   cli.option("sponge", o.sponge, "sponge width on the outflow, top and bottom, chords (0: none)");
+  cli.group("Numerics");
   cli.option("collision", o.collision, "collision operator: bgk | rr | kbc");
   cli.option("real", o.real, "stored real type: float | double");
+  cli.group("Run");
   cli.option("t-end", o.t_end, "end time in c/U (> 0)");
+  cli.group("Output");
   cli.option("sample-every", o.sample_every, "time-series interval in c/U (> 0)");
   cli.option("snapshot-every", o.snapshot_every, "snapshot and surface interval in c/U (0: the last only)");
   o.sensors.add_flags(cli);

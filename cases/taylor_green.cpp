@@ -199,13 +199,18 @@ int main(int argc, char** argv) {
                   "Decaying Taylor-Green vortex on an N x N periodic D2Q9 lattice; writes energy and\n"
                   "L2 error vs the analytic solution (/timeseries) and field snapshots to HDF5 + XDMF.\n"
                   "Time in L/U (L the box side), Re = U L / nu, Ma = U / c_s.");
+  cli.group("Resolution");
   cli.option("n", o.n, "lattice cells per side N (>= 8)");
+  cli.group("Flow");
   cli.option("re", o.re, "Reynolds number U L / nu (> 0); with --tau, replaced by the Re it implies");
   cli.option("ma", o.ma, "Mach number U / c_s, in (0, 0.3)");
   cli.option("tau", o.tau, "relaxation time (> 0.5); 0 = derive it from --re");
+  cli.group("Numerics");
   cli.option("collision", o.collision, "collision operator: bgk | rr | kbc");
   cli.option("real", o.real, "stored real type: float | double");
+  cli.group("Run");
   cli.option("t-end", o.t_end, "end time in L/U (> 0)");
+  cli.group("Output");
   cli.option("sample-every", o.sample_every, "time-series interval in L/U (> 0)");
   cli.option("snapshot-every", o.snapshot_every, "field-snapshot interval in L/U (0 or longer than the run: first and last only)");
   o.add_run_flags(cli, "L/U");

@@ -58,6 +58,7 @@ struct SensorOptions {
   int surface_points = 512;
   double lesp_xi = 0.3, bef_xi = 0.05;
   void add_flags(cli::Parser& cli) {
+    cli.group("Sensors");
     cli.option("surface-points", surface_points, "surface sample points (uniform in s, xi = s^2), >= 64");
     cli.option("lesp-xi", lesp_xi, "LESP integrates xi <= this (chords), (0, 1]");
     cli.option("bef-xi", bef_xi, "BEF integrates xi <= this (chords), (0, 1]");

@@ -71,6 +71,7 @@ bool same_file(const std::string& a, const std::string& b) {
 
 void CheckpointOptions::add_flags(cli::Parser& cli, const char* time_unit) {
   const std::string u = time_unit;
+  cli.group("Run");
   cli.option("checkpoint-every", every,
              "write a checkpoint every this much simulated time (" + u + "; 0: none, but SIGINT/SIGTERM still write one)");
   cli.option("checkpoint", path, "checkpoint file (default: the --out file's name with .checkpoint.h5)");

@@ -104,6 +104,21 @@ void Parser::flag(const std::string& name, bool& value, const std::string& help)
        [&value] { return std::string(value ? "true" : "false"); }});
 }
 
+// --help's groups from the grid to the run: options of a group the list does not name
+// come last; within a group, in the order the case registered them.
+std::vector<std::size_t> Parser::in_help_order() const {
+  static const std::vector<std::string> order = {"Resolution", "Flow",   "Numerics", "Motion",
+                                                 "Control",    "Sensors", "Output",   "Run"};
+  auto rank = [](const std::string& group) {
+    return std::find(order.begin(), order.end(), group) - order.begin();
+  };
+  std::vector<std::size_t> index(options_.size());
+  for (std::size_t k = 0; k < index.size(); ++k) index[k] = k;
+  std::stable_sort(index.begin(), index.end(),
+                   [&](std::size_t a, std::size_t b) { return rank(options_[a].group) < rank(options_[b].group); });
+  return index;
+}
+
 const Parser::Option* Parser::find(const std::string& name) const {
   for (const auto& o : options_)
     if (o.name == name) return &o;
@@ -162,7 +177,7 @@ void Parser::check_arguments(int argc, const char* const* argv) {
 }
 
 void Parser::parse_with_cli11(int argc, const char* const* argv) {
-  CLI::App app(summary_, program_);
+  CLI::App app(summary_ + "\n", program_);
   auto formatter = std::make_shared<HelpFormatter>();
   std::size_t width = 0;
   for (const auto& o : options_) width = std::max(width, o.name.size() + (o.is_switch ? 0 : 6));
@@ -171,7 +186,8 @@ void Parser::parse_with_cli11(int argc, const char* const* argv) {
   app.allow_config_extras(CLI::config_extras_mode::error);
   app.set_help_flag();  // added last, below, so that the groups come in registration order
 
-  for (auto& o : options_) {
+  for (const std::size_t k : in_help_order()) {
+    Option& o = options_[k];
     if (o.is_switch) {
       app.add_flag("--" + o.name, *o.switch_value, o.help)->group(o.group);
       continue;
@@ -269,7 +285,7 @@ Parser::ConfigText Parser::config_text() const {
   out.text = "# " + program_ + ": every option of a run; `" + program_ +
              " --config FILE` repeats it (flags given beside --config win over this file).\n";
   std::string group;
-  for (std::size_t k = 0; k < options_.size(); ++k) {
+  for (const std::size_t k : in_help_order()) {
     const Option& o = options_[k];
     if (o.group != group) {
       group = o.group;

@@ -75,6 +75,7 @@ class Parser {
   };
   void add(Option o);
   const Option* find(const std::string& name) const;
+  std::vector<std::size_t> in_help_order() const;
   void check_arguments(int argc, const char* const* argv);
   void parse_with_cli11(int argc, const char* const* argv);
   [[noreturn]] void fail_from_cli11(const CLI::ParseError& error) const;

@@ -18,7 +18,9 @@
 namespace lbstall::run {
 
 void RunFlags::add_run_flags(cli::Parser& cli, const char* time_unit) {
+  cli.group("Output");
   cli.option("out", out, "output HDF5 file (an .xmf sidecar beside it lists its snapshots for ParaView)");
+  cli.group("Run");
   cli.option("threads", threads, "OpenMP threads (0 = all cores)");
   cli.flag("quiet", quiet, "no progress line");
   checkpoint.add_flags(cli, time_unit);
