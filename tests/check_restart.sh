@@ -39,7 +39,9 @@ def config_lines(f):
     text = text.decode() if isinstance(text, bytes) else text
     return None if text is None else [l for l in text.split("\n") if l.split(" = ", 1)[0] not in EXCUSED]
 
-if config_lines(a) != config_lines(b):
+if config_lines(a) is None or config_lines(b) is None:
+    bad.append("/@config_toml missing")
+elif config_lines(a) != config_lines(b):
     bad.append("/@config_toml differs beyond the excused flags")
 
 def image(value):

@@ -474,6 +474,33 @@ class Fuzzer:
             with open(path, "w") as f:
                 f.write(body + "".join(line + "\n" for line in lines))
             self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[])
+        # Read otherwise than they look by CLI11 alone (cli.cpp's check_config_file): a key
+        # repeated lines apart (CLI11 keeps the first), a '#' in a quoted value (CLI11 cuts
+        # the line there), an unquoted list for a text option (an array).
+        for label, extra, expect in [("repeated key", [f"{numeric} = {keys[numeric]}"], "--config"),
+                                     ("'#' in a value", ['out = "a#b.h5"'], "--out"),
+                                     ("unquoted list", ["out = a,b"], "--out")]:
+            path = os.path.join(self.fixtures, "bad.toml")
+            body = text if label == "repeated key" else re.sub(r"(?m)^out = .*$\n", "", text)
+            with open(path, "w") as f:
+                f.write(body + "".join(line + "\n" for line in extra))
+            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[])
+        self.run("--config twice", ["--config", good, "--config", good], must_fail=True, expect_flag="--config",
+                 base=[])
+        # "--name=" is an empty value, not a request for the next argument.
+        self.run(f"--{numeric}= --quiet", [f"--{numeric}=", "--quiet"], must_fail=True, expect_flag=f"--{numeric}")
+        if switch:
+            rc, _ = self.run(f"--{switch}=false beside --config", ["--config", good, f"--{switch}=false"], base=[])
+            if rc != 0:
+                self.failures.append((f"{self.prog} --{switch}=false", "refused: a switch the file sets cannot be "
+                                      "turned off"))
+        # --write-config stops only where the run would start: a bad checkpoint is refused first.
+        if "--restart" in self.names:
+            garbage = os.path.join(self.fixtures, "garbage_restart.h5")
+            with open(garbage, "wb") as f:
+                f.write(b"not HDF5\n" * 40)
+            self.run("--write-config with a bad --restart", ["--write-config", os.path.join(self.work, "w.toml"),
+                     "--restart", garbage], must_fail=True, expect_flag="--restart")
         if switch:
             path = os.path.join(self.fixtures, "bad_switch.toml")
             with open(path, "w") as f:

@@ -230,13 +230,16 @@ void restore(const std::vector<unsigned char>& image, const cli::Parser& cli,
 std::unique_ptr<io::H5File> open_run(const cli::Parser& cli, const std::string& out, const Checkpointer& checkpoints,
                                      const std::string& configuration, long last_step,
                                      const std::function<Resumed(io::StateReader&)>& load, const std::string& hint) {
-  // Every case's checks have passed here, and nothing is written yet: --write-config
-  // writes the options as they stand and stops.
-  cli.write_config_if_asked();
-  if (!checkpoints.restarting()) return open_output(cli, out);
+  // Every case's checks have passed where --write-config writes the options and stops:
+  // here, before any output (and, restarting, once the checkpoint is read and matches).
+  if (!checkpoints.restarting()) {
+    cli.write_config_if_asked();
+    return open_output(cli, out);
+  }
   Resumed at;
   restore(checkpoints.read_restart(cli), cli, [&](io::StateReader& in) { at = load(in); }, hint);
   checkpoints.check_resume(cli, at.step, last_step);
+  cli.write_config_if_asked();
   auto file = open_output(cli, out, true);
   resume_run_file(cli, *file, configuration, at.samples, at.snapshots);
   return file;

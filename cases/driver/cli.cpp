@@ -81,27 +81,38 @@ void Parser::add(Option o) {
 }
 
 void Parser::option(const std::string& name, double& value, const std::string& help) {
-  add({name, help, "", "", false, false, nullptr,
-       [&value](const std::string& s) { return parse_double(s, value); }, [&value] { return format_double(value); }});
+  add({.name = name,
+       .help = help,
+       .set = [&value](const std::string& s) { return parse_double(s, value); },
+       .get = [&value] { return format_double(value); }});
 }
 
 void Parser::option(const std::string& name, int& value, const std::string& help) {
-  add({name, help, "", "", false, false, nullptr, [&value](const std::string& s) { return parse_int(s, value); },
-       [&value] { return std::to_string(value); }});
+  add({.name = name,
+       .help = help,
+       .set = [&value](const std::string& s) { return parse_int(s, value); },
+       .get = [&value] { return std::to_string(value); }});
 }
 
 void Parser::option(const std::string& name, std::string& value, const std::string& help) {
-  add({name, help, "", "", false, true, nullptr,
-       [&value](const std::string& s) {
-         value = s;
-         return true;
-       },
-       [&value] { return value; }});
+  add({.name = name,
+       .help = help,
+       .is_text = true,
+       .set =
+           [&value](const std::string& s) {
+             value = s;
+             return true;
+           },
+       .get = [&value] { return value; }});
 }
 
 void Parser::flag(const std::string& name, bool& value, const std::string& help) {
-  add({name, help, "", "", true, false, &value, [](const std::string&) { return true; },
-       [&value] { return std::string(value ? "true" : "false"); }});
+  add({.name = name,
+       .help = help,
+       .is_switch = true,
+       .switch_value = &value,
+       .set = [](const std::string&) { return true; },
+       .get = [&value] { return std::string(value ? "true" : "false"); }});
 }
 
 // --help's groups from the grid to the run: options of a group the list does not name
@@ -131,7 +142,10 @@ bool Parser::is_text(const std::string& name) const {
 }
 
 void Parser::fail_from(const std::exception& e, const std::string& fallback) const {
-  const std::string what = e.what();
+  fail_naming_flag(e.what(), fallback);
+}
+
+void Parser::fail_naming_flag(const std::string& what, const std::string& fallback) const {
   const auto colon = what.find(": ");
   if (what.rfind("--", 0) == 0 && colon != std::string::npos) fail(what.substr(0, colon), what.substr(colon + 2));
   fail(fallback, what);
@@ -148,35 +162,88 @@ void Parser::warn(const std::string& name, const std::string& reason) const {
 
 // The rules lbstall's command lines keep that CLI11 alone does not: no positional
 // arguments, a value flag takes the next argument unless it looks like a flag (so that a
-// forgotten value is not silently the next flag's name), a switch takes no "=value", and
-// "--" is not an end-of-flags marker. Records which flags the command line gives (they
-// win over the config file's).
+// forgotten value is not silently the next flag's name), a switch takes no value but
+// "=true" or "=false", "--" is not an end-of-flags marker, one --config. Records which
+// flags the command line gives (they win over the config file's) and hands CLI11 the
+// arguments as "--name", "value" pairs (so that "--name=" is an empty value, not a
+// request for the next argument).
 void Parser::check_arguments(int argc, const char* const* argv) {
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--help" || arg == "-h") continue;
-    if (arg.rfind("--", 0) != 0) fail(arg, "unexpected argument (flags are --name VALUE)");
-    std::string key = arg.substr(2);
-    const auto eq = key.find('=');
-    const bool inline_value = eq != std::string::npos;
-    if (inline_value) key = key.substr(0, eq);
-    const Option* o = find(key);
-    const bool known = o || key == "config" || key == "write-config";
-    if (!known) fail("--" + key, "unknown flag");
-    given_.push_back(key);
-    if (o && o->is_switch) {
-      if (inline_value) fail("--" + key, "is a switch and takes no value");
+    if (arg == "--help" || arg == "-h") {
+      tokens_.push_back(arg);
       continue;
     }
-    if (inline_value) continue;
+    if (arg.rfind("--", 0) != 0) fail(arg, "unexpected argument (flags are --name VALUE)");
+    std::string key = arg.substr(2), value;
+    const auto eq = key.find('=');
+    const bool inline_value = eq != std::string::npos;
+    if (inline_value) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+    }
+    const Option* o = find(key);
+    if (!o && key != "config" && key != "write-config") fail("--" + key, "unknown flag");
+    given_.push_back(key);
+    if (o && o->is_switch) {
+      if (inline_value && value != "true" && value != "false")
+        fail("--" + key, "is a switch: no value, or =true / =false");
+      tokens_.push_back(inline_value ? arg : "--" + key);
+      continue;
+    }
     double number;
-    if (a + 1 >= argc || (std::string(argv[a + 1]).rfind("--", 0) == 0 && !parse_double(argv[a + 1], number)))
-      fail("--" + key, "missing value");
-    ++a;
+    if (!inline_value) {
+      if (a + 1 >= argc || (std::string(argv[a + 1]).rfind("--", 0) == 0 && !parse_double(argv[a + 1], number)))
+        fail("--" + key, "missing value");
+      value = argv[++a];
+    }
+    if (key == "write-config" && value.empty()) fail("--write-config", "must not be empty");
+    if (key == "config") {
+      if (std::count(given_.begin(), given_.end(), "config") > 1) fail("--config", "given twice (one file per run)");
+      config_file_ = value;
+    }
+    tokens_.push_back("--" + key);
+    tokens_.push_back(value);
   }
 }
 
-void Parser::parse_with_cli11(int argc, const char* const* argv) {
+// What CLI11's reader lets pass or reads otherwise than it looks: a key given twice (CLI11
+// keeps the first of two lines apart), a '#' inside a quoted value (CLI11 cuts the line
+// there), a switch whose value is not true or false (CLI11 takes yes, on, 1.5, ...), and
+// an unquoted list for a text option (CLI11 reads an array).
+void Parser::check_config_file() const {
+  std::ifstream in(config_file_);
+  if (!in) return;  // CLI11 says it cannot read it
+  std::vector<std::pair<std::string, int>> seen;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#' || line[first] == ';' || line[first] == '[') continue;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;  // CLI11 names it an unknown key
+    auto trim = [](std::string t) {
+      const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");
+      return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+    };
+    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    const std::string where = " (in " + config_file_ + ", line " + std::to_string(number) + ")";
+    for (const auto& [name, at] : seen)
+      if (name == key)
+        fail("--config", "key '" + key + "' given twice in " + config_file_ + " (lines " + std::to_string(at) +
+                             " and " + std::to_string(number) + ")");
+    seen.emplace_back(key, number);
+    const Option* o = find(key);
+    if (!o) continue;  // CLI11 names an unknown key
+    if (!value.empty() && value.front() == '"' && value.find('#') < value.find('"', 1))
+      fail("--" + key, "a '#' inside a value, which a config file cannot hold" + where);
+    if (o->is_switch && value != "true" && value != "false")
+      fail("--" + key, "cannot parse '" + value + "'" + where + "; true or false");
+    if (o->is_text && !value.empty() && value.front() != '"' && value.find(',') != std::string::npos)
+      fail("--" + key, "a list must be quoted: " + key + " = \"" + value + "\"" + where);
+  }
+}
+
+void Parser::parse_with_cli11() {
   CLI::App app(summary_ + "\n", program_);
   auto formatter = std::make_shared<HelpFormatter>();
   std::size_t width = 0;
@@ -216,7 +283,8 @@ void Parser::parse_with_cli11(int argc, const char* const* argv) {
   app.set_help_flag("-h,--help", "this text")->group("Run");
 
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> reversed(tokens_.rbegin(), tokens_.rend());  // CLI11 reads from the back
+    app.parse(reversed);
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     std::exit(0);
@@ -258,22 +326,13 @@ void Parser::fail_from_cli11(const CLI::ParseError& error) const {
            "cannot parse '" + what.substr(eq + 3) + "' (in " + config_file_ + "; true or false)");
   }
   // Whatever else CLI11 refuses names its option first ("--name: ..."), or is the file's.
-  const auto colon = what.find(": ");
-  if (what.rfind("--", 0) == 0 && colon != std::string::npos) fail(what.substr(0, colon), what.substr(colon + 2));
-  fail(config_file_.empty() ? "--help" : "--config", what);
+  fail_naming_flag(what, config_file_.empty() ? "--help" : "--config");
 }
 
 void Parser::parse(int argc, const char* const* argv) {
   check_arguments(argc, argv);
-  // The file's name, for the messages (CLI11 reads it).
-  for (int a = 1; a + 1 < argc; ++a)
-    if (std::string(argv[a]) == "--config") config_file_ = argv[a + 1];
-  for (int a = 1; a < argc; ++a)
-    if (std::string(argv[a]).rfind("--config=", 0) == 0) config_file_ = std::string(argv[a]).substr(9);
-  parse_with_cli11(argc, argv);
-  for (int a = 1; a < argc; ++a)
-    if (std::string(argv[a]) == "--write-config" || std::string(argv[a]).rfind("--write-config=", 0) == 0)
-      if (write_config_file_.empty()) fail("--write-config", "must not be empty");
+  if (!config_file_.empty()) check_config_file();
+  parse_with_cli11();
   // The options as given (with the defaults of the rest): the case's checks may fill in
   // derived values (the checkpoint beside --out, say), which a config file should leave
   // derived.

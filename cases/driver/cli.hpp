@@ -67,22 +67,25 @@ class Parser {
 
  private:
   struct Option {
-    std::string name, help, group, default_text;
+    std::string name{}, help{}, group{}, default_text{};  // group, default_text: set by add()
     bool is_switch = false, is_text = false;
     bool* switch_value = nullptr;
-    std::function<bool(const std::string&)> set;  // false if the text does not parse
-    std::function<std::string()> get;
+    std::function<bool(const std::string&)> set{};  // false if the text does not parse
+    std::function<std::string()> get{};
   };
   void add(Option o);
   const Option* find(const std::string& name) const;
   std::vector<std::size_t> in_help_order() const;
   void check_arguments(int argc, const char* const* argv);
-  void parse_with_cli11(int argc, const char* const* argv);
+  void check_config_file() const;
+  void parse_with_cli11();
+  [[noreturn]] void fail_naming_flag(const std::string& what, const std::string& fallback) const;
   [[noreturn]] void fail_from_cli11(const CLI::ParseError& error) const;
 
   std::string program_, summary_, group_ = "Options";
   std::deque<Option> options_;  // a deque: CLI11's callbacks keep references to its elements
-  std::vector<std::string> given_;  // flags given on the command line
+  std::vector<std::string> given_;   // flags given on the command line
+  std::vector<std::string> tokens_;  // the command line as "--name", "value" pairs, for CLI11
   std::string config_file_, write_config_file_;
   std::vector<std::string> parsed_values_;  // every option's text right after parse()
 };

@@ -11,6 +11,8 @@
 #include <iostream>
 #include <string>
 
+#include <unistd.h>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -26,7 +28,24 @@ void RunFlags::add_run_flags(cli::Parser& cli, const char* time_unit) {
   checkpoint.add_flags(cli, time_unit);
 }
 
+namespace {
+// --out: a file name (not the sidecar's), in a folder that exists and is writable, checked
+// with the other flags (so that --write-config writes a run that can start).
+void check_output_path(const cli::Parser& cli, const std::string& path) {
+  if (path.empty()) cli.fail("--out", "must not be empty");
+  // The XDMF sidecar takes the run file's name with .xmf: a run file named so would be
+  // overwritten by its own sidecar.
+  if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--out", "must not end in .xmf (the sidecar's name)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) cli.fail("--out", "'" + path + "' is a directory");
+  const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+  if (ec || !std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
+    cli.fail("--out", "cannot write into '" + dir.string() + "'");
+}
+}  // namespace
+
 void RunFlags::check_run_flags(const cli::Parser& cli, double t_end) {
+  check_output_path(cli, out);
   if (threads < 0 || threads > 4096) cli.fail("--threads", "must be in [0, 4096]");
   checkpoint.check(cli, t_end, out);
 #ifdef _OPENMP
@@ -51,10 +70,7 @@ void RunFlags::check_run_flags(const cli::Parser& cli, double t_end) {
 const char* code_version() { return LBSTALL_VERSION_STRING; }
 
 std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::string& path, bool continuing) {
-  if (path.empty()) cli.fail("--out", "must not be empty");
-  // The XDMF sidecar takes the run file's name with .xmf: a run file named so would be
-  // overwritten by its own sidecar.
-  if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--out", "must not end in .xmf (the sidecar's name)");
+  check_output_path(cli, path);
   try {
     return std::make_unique<io::H5File>(path, continuing ? io::H5File::Mode::append : io::H5File::Mode::create);
   } catch (const std::exception& e) {
@@ -68,7 +84,8 @@ void write_parameters(io::H5File& file, const cli::Parser& cli, const std::strin
   file.set_attribute("/", "configuration", configuration(cli));
   // The options as --write-config writes them: postproc/run_config.py RUN.h5 > RUN.toml,
   // and `BINARY --config RUN.toml` repeats the run.
-  file.set_attribute("/", "config_toml", cli.config_text().text);
+  const auto config = cli.config_text();
+  file.set_attribute("/", "config_toml", config.problem.empty() ? config.text : kNotAConfig + config.problem + "\n");
   for (const auto& [name, text] : cli.values()) {
     double v;
     if (!cli.is_text(name) && cli::parse_double(text, v))

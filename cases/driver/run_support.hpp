@@ -44,7 +44,10 @@ std::unique_ptr<io::H5File> open_output(const cli::Parser& cli, const std::strin
 // Root attributes: case name, code version, every flag (numbers as float64, text options
 // and switches as text), the configuration a restart must match (cases/driver/checkpoint.hpp),
 // and the options as a config file (config_toml).
+// (A run whose options a config file cannot hold, a '#' in --out say, gets kNotAConfig and
+// the reason instead.)
 void write_parameters(io::H5File& file, const cli::Parser& cli, const std::string& case_name);
+inline constexpr const char* kNotAConfig = "# not a config file: ";
 
 // Exits 2 naming `flag` if a run needing about `bytes` of memory would not fit in what the
 // machine has available now (/proc/meminfo MemAvailable): allocations of Linux succeed
