@@ -14,10 +14,12 @@
 namespace lbstall::links {
 
 struct Link {
-  int x, y;       // fluid node (block cell coordinates)
-  std::uint8_t i;  // direction from the fluid node into the solid
-  double q;       // surface at (x, y) + q c_i, q in (0, 1]
+  int x = 0, y = 0;             // fluid node (block cell coordinates)
+  std::uint8_t i = 0;           // direction from the fluid node into the solid
+  std::uint8_t unused[7] = {};  // the padding before q, named and zeroed: checkpoints hold every byte
+  double q = 0;                 // surface at (x, y) + q c_i, q in (0, 1]
 };
+static_assert(sizeof(Link) == 24, "Link has padding a checkpoint would write uninitialised");
 
 // The root of phi on [a, b] with phi(a) = fa > 0 >= phi(b) = fb, by the Illinois variant
 // of regula falsi (Dowell & Jarratt 1971, doi:10.1007/BF01934364): superlinear, always

@@ -254,7 +254,7 @@ void WallBoundary<T>::build_fade_links(const Walls& walls) {
       const double approach = -(d2q9::cx[i] * g[0] + d2q9::cy[i] * g[1]) / gn;
       const double beyond = own_q[i] > 0 ? own_q[i] : std::min(1.0, d / std::max(approach, 0.5 * walls.fade));
       const double q = 1 + beyond;
-      out.push_back({{fx, fy, static_cast<std::uint8_t>(i), q}, weight, part_of(walls, fx + q * d2q9::cx[i], fy + q * d2q9::cy[i])});
+      out.push_back({{.x = fx, .y = fy, .i = static_cast<std::uint8_t>(i), .q = q}, weight, part_of(walls, fx + q * d2q9::cx[i], fy + q * d2q9::cy[i])});
     }
   });
   for (const Fading& f : found) {
@@ -416,7 +416,7 @@ void WallBoundary<T>::classify(const Walls& walls, Block<T>* b) {
       h.before = recent ? h.last : -1;
       h.last = q;
       h.stamp = stamp_;
-      out.push_back({x, y, static_cast<std::uint8_t>(i), q});
+      out.push_back({.x = x, .y = y, .i = static_cast<std::uint8_t>(i), .q = q});
     }
   });
   index_link_cells();

@@ -17,6 +17,8 @@
 // otherwise give sigma = -1 against the placeholder.
 #pragma once
 
+#include <cstdint>
+
 #include <string_view>
 
 namespace lbstall::control {
@@ -55,9 +57,11 @@ class StallTracker {
 
   // What a checkpoint keeps of it (the parameters come from the run's flags).
   struct State {
-    double reference, sigma;
-    bool tracking;
+    double reference = 0, sigma = 0;
+    bool tracking = false;
+    std::uint8_t unused[7] = {};  // the padding, named and zeroed: a checkpoint holds every byte
   };
+  static_assert(sizeof(State) == 24, "State has padding a checkpoint would write uninitialised");
   State state() const { return {reference_, sigma_, tracking_}; }
   void restore(const State& s) {
     reference_ = s.reference;

@@ -246,6 +246,20 @@ print(max(0.25, 0.5 * t) if not math.isnan(t) and t > 0.3 else 'none')")
 echo "case_a: trigger window, stopping at t = $stop"
 [ "$stop" != none ] || fail "the case_a window holds no trigger after t = 0.3"
 [ "$stop" != none ] && { "$ca" $CA --out a_part.h5 --stop-at $stop 2>/dev/null || fail "case_a --stop-at"; }
+# The same run twice writes the same checkpoint, byte for byte: the state image holds no
+# uninitialised padding (boundary/links.hpp Link and control/tracker.hpp's State name and
+# zero theirs; before, 4-64 bytes of each image differed between two runs of one binary).
+if [ "$stop" != none ]; then
+  "$ca" $CA --out a_twice.h5 --stop-at $stop 2>/dev/null || fail "case_a --stop-at, twice"
+  "$py" - a_part.checkpoint.h5 a_twice.checkpoint.h5 <<'PY' || fail "two runs of case_a wrote different checkpoints"
+import sys, h5py, numpy as np
+a, b = (h5py.File(p, "r") for p in sys.argv[1:3])
+x, y = a["state"][()], b["state"][()]
+differ = np.count_nonzero(x != y) if x.shape == y.shape else -1
+print(f"case_a checkpoint twice: {x.size} bytes, {differ} differ, checksums {a.attrs['checksum']} / {b.attrs['checksum']}")
+sys.exit(0 if differ == 0 and a.attrs["checksum"] == b.attrs["checksum"] else 1)
+PY
+fi
 "$ca" $CA --out a_part.h5 --restart a_part.checkpoint.h5 || fail "case_a restart"
 same a_full.h5 a_part.h5 || fail "case_a restart not bitwise"
 # Resumed from a checkpoint older than the file's trigger and stopped before the trigger
