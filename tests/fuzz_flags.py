@@ -264,9 +264,9 @@ class Fuzzer:
             k += 1
         return out
 
-    def run(self, label, args, must_fail=False, expect_flag=None, base=None):
+    def run(self, label, args, must_fail=False, expect_flag=None, base=None, expect_text=None):
         """Runs base + args; checks the outcome. expect_flag: the flag the error must name
-        (exit 2 only). Returns (rc, stderr)."""
+        (exit 2 only); expect_text: words its reason must hold. Returns (rc, stderr)."""
         base = self.bases()[0] if base is None else base
         given = {a.split("=", 1)[0] for a in args if a.startswith("--")}
         cmd = [self.binary] + self.strip(base, given)
@@ -309,6 +309,8 @@ class Fuzzer:
                         problem = f"names {named}, expected {expect_flag}"
                     elif expect_flag is None and named not in self.names:
                         problem = f"names {named}, which is not a flag of {self.prog}"
+                    elif expect_text is not None and expect_text not in m.group(2):
+                        problem = f"the reason does not say '{expect_text}'"
                 if problem is None and os.listdir(self.work):
                     problem = f"exit 2 but wrote {sorted(os.listdir(self.work))} (checks must come before any work)"
         self.clean_work()
@@ -462,29 +464,31 @@ class Fuzzer:
 
         numeric = next(k for k, v in keys.items() if re.fullmatch(r"-?[0-9][0-9.e+-]*", v) and k != "threads")
         switch = next((f[0] for f in self.flags if f[1] == "switch"), None)
-        bad = [("unknown key", ["bogus-key = 1"], "--config"),
-               ("unknown section", ["[bogus]", "x = 1"], "--config"),
-               ("not configurable", ['config = "x.toml"'], "--config"),
-               ("malformed value", [f"{numeric} = abc"], f"--{numeric}"),
-               ("array value", [f"{numeric} = [1, 2]"], f"--{numeric}")]
-        for label, lines, expect in bad:
+        bad = [("unknown key", ["bogus-key = 1"], "--config", "unknown key 'bogus-key'"),
+               ("unknown section", ["[bogus]", "x = 1"], "--config", "unknown section [bogus]"),
+               ("not configurable", ['config = "x.toml"'], "--config", "cannot be set in a config file"),
+               ("malformed value", [f"{numeric} = abc"], f"--{numeric}", "cannot parse 'abc'"),
+               ("array value", [f"{numeric} = [1, 2]"], f"--{numeric}", "takes one value")]
+        for label, lines, expect, words in bad:
             body = text if not lines[0].startswith(f"{numeric} =") else re.sub(
                 rf"(?m)^{re.escape(numeric)} = .*$\n", "", text)
             path = os.path.join(self.fixtures, "bad.toml")
             with open(path, "w") as f:
                 f.write(body + "".join(line + "\n" for line in lines))
-            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[])
+            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[],
+                     expect_text=words)
         # Read otherwise than they look by CLI11 alone (cli.cpp's check_config_file): a key
         # repeated lines apart (CLI11 keeps the first), a '#' in a quoted value (CLI11 cuts
         # the line there), an unquoted list for a text option (an array).
-        for label, extra, expect in [("repeated key", [f"{numeric} = {keys[numeric]}"], "--config"),
-                                     ("'#' in a value", ['out = "a#b.h5"'], "--out"),
-                                     ("unquoted list", ["out = a,b"], "--out")]:
+        for label, extra, expect, words in [("repeated key", [f"{numeric} = {keys[numeric]}"], "--config", "given twice"),
+                                            ("'#' in a value", ['out = "a#b.h5"'], "--out", "'#' inside a value"),
+                                            ("unquoted list", ["out = a,b"], "--out", "a list must be quoted")]:
             path = os.path.join(self.fixtures, "bad.toml")
             body = text if label == "repeated key" else re.sub(r"(?m)^out = .*$\n", "", text)
             with open(path, "w") as f:
                 f.write(body + "".join(line + "\n" for line in extra))
-            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[])
+            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[],
+                     expect_text=words)
         self.run("--config twice", ["--config", good, "--config", good], must_fail=True, expect_flag="--config",
                  base=[])
         # "--name=" is an empty value, not a request for the next argument.
@@ -509,7 +513,7 @@ class Fuzzer:
                      base=[])
         for missing in [os.path.join(self.fixtures, "missing.toml"), self.fixtures]:
             self.run(f"--config <{os.path.basename(missing)}>", ["--config", missing], must_fail=True,
-                     expect_flag="--config", base=[])
+                     expect_flag="--config", base=[], expect_text="cannot read")
         # A flag on the command line that conflicts with the file's values: the combination's
         # check names it, as without a file.
         for args, expect in COMBINATIONS.get(self.prog, []):

@@ -55,6 +55,15 @@ class HelpFormatter : public CLI::Formatter {
   std::string make_option_opts(const CLI::Option* opt) const override {
     return opt->get_expected_max() == 0 ? "" : " VALUE";
   }
+  // One blank line between groups: CLI11 puts one before each group and one after, so the
+  // groups lose theirs before and the usage line gets it.
+  std::string make_group(std::string group, bool is_positional, std::vector<const CLI::Option*> opts) const override {
+    std::string text = CLI::Formatter::make_group(std::move(group), is_positional, std::move(opts));
+    return text.rfind('\n', 0) == 0 ? text.substr(1) : text;
+  }
+  std::string make_usage(const CLI::App* app, std::string name) const override {
+    return CLI::Formatter::make_usage(app, std::move(name)) + "\n";
+  }
   std::string make_option_desc(const CLI::Option* opt) const override {
     if (opt->get_expected_max() == 0) return opt->get_description();
     return opt->get_description() + " [default: " + opt->get_default_str() + "]";
