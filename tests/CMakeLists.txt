@@ -180,6 +180,10 @@ lbstall_script_test(fuzz_flags integration 300 ${LBSTALL_PYTHON3} ${CMAKE_CURREN
 # keys are the flags and the run file's attributes; a flag beside --config wins.
 lbstall_script_test(config_files integration 120 ${LBSTALL_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_config.py
                     $<TARGET_FILE_DIR:case_a>)
+# The flag reference docs/flags.md is what the binaries' --help prints now
+# (scripts/flags_doc.py regenerates it).
+lbstall_script_test(flags_doc integration 60 ${LBSTALL_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/flags_doc.py
+                    $<TARGET_FILE_DIR:case_a> --check ${PROJECT_SOURCE_DIR}/docs/flags.md)
 # The longest tests first (a clean clone has no CTest cost data to order them by): with
 # -j2 the suite then ends with the short ones instead of waiting on a long one alone.
 set_tests_properties(static_airfoil_re1000 static_airfoil_surface PROPERTIES COST 200)

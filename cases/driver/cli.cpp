@@ -319,7 +319,10 @@ void Parser::fail_from_cli11(const CLI::ParseError& error) const {
                                                           section_mark) == 0)
         fail("--config", "unknown section [" + key.substr(0, key.size() - section_mark.size()) + "] in " +
                              config_file_);
-      fail("--config", "unknown key '" + key + "' in " + config_file_);
+      std::string dashed = key;
+      std::replace(dashed.begin(), dashed.end(), '_', '-');
+      const std::string hint = dashed != key && find(dashed) ? " (keys are the flags' names: '" + dashed + "')" : "";
+      fail("--config", "unknown key '" + key + "' in " + config_file_ + hint);
     }
     if (const auto at = what.find(not_here); at != std::string::npos)
       fail("--config", "'" + what.substr(0, at) + "' cannot be set in a config file" + in_file);
