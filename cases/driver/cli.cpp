@@ -234,7 +234,9 @@ void Parser::check_config_file() const {
       const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");
       return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
     };
-    const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+    const std::string key = trim(line.substr(0, eq));
+    std::string value = trim(line.substr(eq + 1));
+    if (!value.empty() && value.front() != '"') value = trim(value.substr(0, value.find('#')));  // "x = 1  # why"
     const std::string where = " (in " + config_file_ + ", line " + std::to_string(number) + ")";
     for (const auto& [name, at] : seen)
       if (name == key)
