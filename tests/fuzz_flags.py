@@ -464,29 +464,26 @@ class Fuzzer:
 
         numeric = next(k for k, v in keys.items() if re.fullmatch(r"-?[0-9][0-9.e+-]*", v) and k != "threads")
         switch = next((f[0] for f in self.flags if f[1] == "switch"), None)
-        bad = [("unknown key", ["bogus-key = 1"], "--config", "unknown key 'bogus-key'"),
-               ("unknown section", ["[bogus]", "x = 1"], "--config", "unknown section [bogus]"),
-               ("not configurable", ['config = "x.toml"'], "--config", "cannot be set in a config file"),
-               ("malformed value", [f"{numeric} = abc"], f"--{numeric}", "cannot parse 'abc'"),
-               ("array value", [f"{numeric} = [1, 2]"], f"--{numeric}", "takes one value")]
-        for label, lines, expect, words in bad:
-            body = text if not lines[0].startswith(f"{numeric} =") else re.sub(
-                rf"(?m)^{re.escape(numeric)} = .*$\n", "", text)
+        # (label, the key whose line is dropped first or None, lines appended, the flag the
+        # error names, words its reason holds). The last four are read otherwise than they
+        # look by CLI11 alone (cli.cpp's check_config_file): a key repeated lines apart (CLI11
+        # keeps the first), a '#' in a quoted value (CLI11 cuts the line there), an unquoted
+        # list for a text option (an array), a switch not true/false (CLI11 takes yes, 1.5).
+        bad = [("unknown key", None, ["bogus-key = 1"], "--config", "unknown key 'bogus-key'"),
+               ("unknown section", None, ["[bogus]", "x = 1"], "--config", "unknown section [bogus]"),
+               ("not configurable", None, ['config = "x.toml"'], "--config", "cannot be set in a config file"),
+               ("malformed value", numeric, [f"{numeric} = abc"], f"--{numeric}", "cannot parse 'abc'"),
+               ("array value", numeric, [f"{numeric} = [1, 2]"], f"--{numeric}", "takes one value"),
+               ("repeated key", None, [f"{numeric} = {keys[numeric]}"], "--config", "given twice"),
+               ("'#' in a value", "out", ['out = "a#b.h5"'], "--out", "'#' inside a value"),
+               ("unquoted list", "out", ["out = a,b"], "--out", "a list must be quoted")]
+        if switch:
+            bad.append((f"{switch} = maybe", switch, [f"{switch} = maybe"], f"--{switch}", "cannot parse 'maybe'"))
+        for label, dropped, lines, expect, words in bad:
+            body = text if dropped is None else re.sub(rf"(?m)^{re.escape(dropped)} = .*$\n", "", text)
             path = os.path.join(self.fixtures, "bad.toml")
             with open(path, "w") as f:
                 f.write(body + "".join(line + "\n" for line in lines))
-            self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[],
-                     expect_text=words)
-        # Read otherwise than they look by CLI11 alone (cli.cpp's check_config_file): a key
-        # repeated lines apart (CLI11 keeps the first), a '#' in a quoted value (CLI11 cuts
-        # the line there), an unquoted list for a text option (an array).
-        for label, extra, expect, words in [("repeated key", [f"{numeric} = {keys[numeric]}"], "--config", "given twice"),
-                                            ("'#' in a value", ['out = "a#b.h5"'], "--out", "'#' inside a value"),
-                                            ("unquoted list", ["out = a,b"], "--out", "a list must be quoted")]:
-            path = os.path.join(self.fixtures, "bad.toml")
-            body = text if label == "repeated key" else re.sub(r"(?m)^out = .*$\n", "", text)
-            with open(path, "w") as f:
-                f.write(body + "".join(line + "\n" for line in extra))
             self.run(f"--config ({label})", ["--config", path], must_fail=True, expect_flag=expect, base=[],
                      expect_text=words)
         self.run("--config twice", ["--config", good, "--config", good], must_fail=True, expect_flag="--config",
@@ -505,12 +502,6 @@ class Fuzzer:
                 f.write(b"not HDF5\n" * 40)
             self.run("--write-config with a bad --restart", ["--write-config", os.path.join(self.work, "w.toml"),
                      "--restart", garbage], must_fail=True, expect_flag="--restart")
-        if switch:
-            path = os.path.join(self.fixtures, "bad_switch.toml")
-            with open(path, "w") as f:
-                f.write(re.sub(rf"(?m)^{re.escape(switch)} = .*$", f"{switch} = maybe", text))
-            self.run(f"--config ({switch} = maybe)", ["--config", path], must_fail=True, expect_flag=f"--{switch}",
-                     base=[])
         for missing in [os.path.join(self.fixtures, "missing.toml"), self.fixtures]:
             self.run(f"--config <{os.path.basename(missing)}>", ["--config", missing], must_fail=True,
                      expect_flag="--config", base=[], expect_text="cannot read")

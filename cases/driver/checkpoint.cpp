@@ -79,11 +79,19 @@ void CheckpointOptions::add_flags(cli::Parser& cli, const char* time_unit) {
   cli.option("stop-at", stop_at, "write a checkpoint and stop at this time (" + u + "; 0: run to --t-end)");
 }
 
+void require_writable_path(const cli::Parser& cli, const std::string& flag, const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) cli.fail(flag, "'" + path + "' is a directory");
+  const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+  if (ec || !std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
+    cli.fail(flag, "cannot write into '" + dir.string() + "'");
+}
+
 void CheckpointOptions::check(const cli::Parser& cli, double t_end, const std::string& out) {
   if (!(every >= 0 && every <= 1e9)) cli.fail("--checkpoint-every", "must be in [0, 1e9]");
   if (!(stop_at >= 0 && stop_at <= 1e9)) cli.fail("--stop-at", "must be in [0, 1e9]");
   if (stop_at > 0 && stop_at >= t_end) cli.fail("--stop-at", "must be before --t-end");
-  const bool beside_out = path.empty();  // then its folder is --out's, which open_output checks
+  const bool beside_out = path.empty();  // then its folder is --out's, which check_run_flags checks
   if (beside_out) path = std::filesystem::path(out).replace_extension(".checkpoint.h5").string();
   if (std::filesystem::path(path).extension() == ".tmp") cli.fail("--checkpoint", "must not end in .tmp (the partial file's name)");
   const std::string sidecar = std::filesystem::path(out).replace_extension(".xmf").string();
@@ -91,15 +99,9 @@ void CheckpointOptions::check(const cli::Parser& cli, double t_end, const std::s
     if (same_file(mine, out) || same_file(mine, sidecar))
       cli.fail("--checkpoint", "must differ from --out and its sidecar (also as '" + mine + "')");
   if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--checkpoint", "must not end in .xmf (the sidecar's name)");
-  if (!beside_out) {
-    // Where the checkpoint goes must be writable now, not first found out at the first
-    // checkpoint, hours into the run.
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) cli.fail("--checkpoint", "'" + path + "' is a directory");
-    const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
-    if (ec || !std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
-      cli.fail("--checkpoint", "cannot write into '" + dir.string() + "'");
-  }
+  // Where the checkpoint goes must be writable now, not first found out at the first
+  // checkpoint, hours into the run.
+  if (!beside_out) require_writable_path(cli, "--checkpoint", path);
   if (restarting()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(restart, ec)) cli.fail("--restart", "no such file '" + restart + "'");

@@ -37,6 +37,10 @@ struct CheckpointOptions {
   bool restarting() const { return !restart.empty(); }
 };
 
+// Exits 2 naming `flag` unless a file can be created at `path` now: not a directory, in a
+// folder that exists and is writable (found out before the run, not at its first write).
+void require_writable_path(const cli::Parser& cli, const std::string& flag, const std::string& path);
+
 // The run's configuration as text: every flag and its value except those a restart may
 // change (end time, threads, progress, the checkpoint flags themselves, the output file).
 std::string configuration(const cli::Parser& cli);

@@ -275,7 +275,7 @@ void Parser::parse_with_cli11() {
       const std::string where = from_command_line ? "" : " (in " + config_file_ + ")";
       if (!from_command_line && results.size() != 1)
         throw FlagError{"--" + o.name, "takes one value, the config file gives " + std::to_string(results.size()) +
-                                           " (an array, or the key repeated)" + where};
+                                           " (an array)" + where};
       for (const auto& text : results)  // repeated on the command line: each must parse, the last wins
         if (!o.set(text)) throw FlagError{"--" + o.name, "cannot parse '" + text + "'" + where};
       return true;

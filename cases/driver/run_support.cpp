@@ -11,8 +11,6 @@
 #include <iostream>
 #include <string>
 
-#include <unistd.h>
-
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -36,11 +34,7 @@ void check_output_path(const cli::Parser& cli, const std::string& path) {
   // The XDMF sidecar takes the run file's name with .xmf: a run file named so would be
   // overwritten by its own sidecar.
   if (std::filesystem::path(path).extension() == ".xmf") cli.fail("--out", "must not end in .xmf (the sidecar's name)");
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) cli.fail("--out", "'" + path + "' is a directory");
-  const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
-  if (ec || !std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0)
-    cli.fail("--out", "cannot write into '" + dir.string() + "'");
+  require_writable_path(cli, "--out", path);
 }
 }  // namespace
 
